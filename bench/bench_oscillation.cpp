@@ -1,11 +1,14 @@
 // BM_OscillationIndex: the detection index psi of thesis eq. (3.8) for one 6-DOF sample,
 // with debouncing (the bounds come precomputed, as from Kinematics::cartesian_bounds).
+#include <cmath>
 #include <random>
 
 #include <benchmark/benchmark.h>
 
+#include "tandem/interaction/fft_instability_index.hpp"
 #include "tandem/interaction/inertia_adaptation.hpp"
 #include "tandem/interaction/oscillation_index.hpp"
+#include "tandem/interaction/vibration_index.hpp"
 
 namespace {
 
@@ -56,5 +59,41 @@ void BM_AdaptationStep(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_AdaptationStep);
+
+}  // namespace
+
+namespace {
+
+// The baselines of thesis sec. 3.5.3 for one sample, as table 3.6 times them: one DOF (the
+// thesis ran them on one DOF only) and six DOFs (like-for-like with BM_OscillationIndex).
+// BM_VibrationIndexBaseline: ref. [18], extrema over a 0.5 s window (500 samples).
+// BM_FftIndexBaseline: ref. [26], a 256-point FFT of the force window.
+template <class Index, class Params>
+void run_baseline(benchmark::State& st) {
+  Params p;
+  p.channels = static_cast<int>(st.range(0));
+  Index index(p);
+  tandem::Vec6 a, b;
+  // A noisy 11 Hz oscillation so the extremum search and the FFT do their real work.
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.002);
+  std::vector<tandem::Vec6> inputs(1024);
+  for (std::size_t k = 0; k < inputs.size(); ++k)
+    for (int j = 0; j < 6; ++j) inputs[k][j] = 0.05 * std::sin(0.069 * static_cast<double>(k) + j) + noise(rng);
+  for (std::size_t k = 0; k < 600; ++k) index.update(inputs[k], a, b);  // full windows
+  std::size_t k = 0;
+  for (auto _ : st) {
+    index.update(inputs[k++ & 1023], a, b);
+    benchmark::DoNotOptimize(a.data());
+  }
+}
+void BM_VibrationIndexBaseline(benchmark::State& st) {
+  run_baseline<tandem::interaction::VibrationIndex, tandem::interaction::VibrationIndexParams>(st);
+}
+void BM_FftIndexBaseline(benchmark::State& st) {
+  run_baseline<tandem::interaction::FftInstabilityIndex, tandem::interaction::FftIndexParams>(st);
+}
+BENCHMARK(BM_VibrationIndexBaseline)->Arg(1)->Arg(6);
+BENCHMARK(BM_FftIndexBaseline)->Arg(1)->Arg(6);
 
 }  // namespace

@@ -128,10 +128,13 @@ int tune_threshold(const std::string& file, double period, double alpha, const s
                                   {"outliers", fit.outliers},
                                   {"outlier_fraction", fit.outlier_fraction},
                                   {"longest_outlier_run_s", fit.longest_outlier_run},
-                                  {"sample_period_s", log.sample_period}}}}
+                                  {"sample_period_s", log.sample_period},
+                                  {"skipped_leading_samples", log.skipped_leading}}}}
                      .dump()
               << std::endl;
   } else {
+    if (log.skipped_leading > 0)
+      std::cout << fmt::format("skipped {} leading samples with psi = 0 (robot not guided yet)\n", log.skipped_leading);
     std::cout << fmt::format("threshold (alpha {}): {:.6g}\n", alpha, fit.threshold)
               << fmt::format("  log-normal fit of ln psi: mu {:.6g}, sigma {:.6g} ({} samples, T = {:g} s)\n", fit.mu,
                              fit.sigma, fit.samples, log.sample_period)

@@ -24,9 +24,10 @@ Scenario load_scenario(const std::filesystem::path& path) {
   s.source_file = path;
   s.name = root.text("name", path.stem().string());
   s.description = root.text("description", "");
-  s.type = root.choice("type", s.type, {"cartesian_tracking", "walkthrough", "tool_excitation"});
+  s.type = root.choice("type", s.type, {"cartesian_tracking", "walkthrough", "tool_excitation", "guiding"});
   const bool walkthrough = s.type == "walkthrough";
   const bool excitation = s.type == "tool_excitation";
+  const bool guiding = s.type == "guiding";
   if (walkthrough) s.robot = "ga2000";
   // A walk-through run lasts as long as its painting path, pause and playback take.
   if (!walkthrough && !excitation) s.duration = root.number("duration", s.duration, Range::closed(0.1, 3600.0));
@@ -41,6 +42,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
   } else if (excitation) {
     if (auto e = root.find("excitation")) read_params(*e, s.excitation);
     s.duration = s.excitation.duration;
+  } else if (guiding) {
+    if (auto g = root.find("guiding")) read_params(*g, s.guiding);
   } else if (auto t = root.find("trajectory")) {
     read_params(*t, s.trajectory);
   }
@@ -65,7 +68,7 @@ Scenario load_scenario(const std::filesystem::path& path) {
               "a rate whose period is a whole multiple of cell.physics_dt");
   if (s.record_rate > s.controller_rate)
     root.fail("record_rate", root.value_text("record_rate"), "at most controller_rate");
-  if (!walkthrough && !excitation && s.trajectory.ramp_time * 2 > s.duration)
+  if (!walkthrough && !excitation && !guiding && s.trajectory.ramp_time * 2 > s.duration)
     root.fail("trajectory", root.value_text("trajectory"), "ramp_time at most half the duration");
 
   // The models, so a bad robot or tool name is an input error before anything runs. A
@@ -88,6 +91,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
   if (!tool_file.empty()) s.tool_description = model::load_tool(tool_file);
   if ((walkthrough || excitation) && !s.tool_description)
     root.fail("tool", s.tool, "a tool: this scenario compensates or identifies the real tool");
+  if (guiding && !s.operator_enabled) root.fail("operator", "(missing)", "an operator section: somebody has to guide the robot");
+  if (guiding && !s.tool_description) root.fail("tool", s.tool, "a tool with a handle for the operator to grasp");
   if (walkthrough && !s.operator_enabled) root.fail("operator", "(missing)", "an operator section: somebody has to guide the robot");
   return s;
 }
@@ -107,6 +112,9 @@ YAML::Node Scenario::resolved() const {
     for (const auto& kv : w) n[kv.first.as<std::string>()] = kv.second;
   } else if (type == "tool_excitation") {
     n["excitation"] = params_to_yaml(excitation);
+  } else if (type == "guiding") {
+    n["duration"] = duration;
+    n["guiding"] = params_to_yaml(guiding);
   } else {
     n["duration"] = duration;
     n["trajectory"] = params_to_yaml(trajectory);

@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tandem/app/guiding_task.hpp"
 #include "tandem/app/painting_path.hpp"
 #include "tandem/app/reference_trajectory.hpp"
 #include "tandem/interaction/walkthrough.hpp"
@@ -25,6 +26,7 @@ struct ScenarioChecks {
   double max_playback_error_mm = 1.0;        ///< walkthrough: RMS distance of the played-back TCP path from the taught one
   double max_residual_force_rms = 1.0;       ///< walkthrough: contact estimate while nobody touches, N
   double max_residual_force_peak = 3.0;      ///< N
+  double max_oscillation_time = 0.0;         ///< guiding: s an oscillation episode may last (0: not checked)
 
   template <class V>
   void visit(V& v) {
@@ -33,6 +35,7 @@ struct ScenarioChecks {
     v("max_playback_error_mm", max_playback_error_mm, Range::positive(), "mm");
     v("max_residual_force_rms", max_residual_force_rms, Range::positive(), "N");
     v("max_residual_force_peak", max_residual_force_peak, Range::positive(), "N");
+    v("max_oscillation_time", max_oscillation_time, Range::non_negative(), "s");
   }
 };
 
@@ -75,10 +78,24 @@ struct WalkthroughScenario {
   }
 };
 
+/// Free guiding by a simulated operator with the ch. 3 stability adaptation (type: guiding):
+/// the operator does a task (push, brushing, laser_tracking) with an arm that stiffens and
+/// relaxes; `duration` is the run length (push) or the time limit (paced tasks).
+struct GuidingScenario {
+  GuidingTaskParams task;
+  interaction::WalkthroughParams controller;
+
+  template <class V>
+  void visit(V& v) {
+    v.section("task", task);
+    v.section("controller", controller);
+  }
+};
+
 struct Scenario {
   std::string name;
   std::string description;
-  std::string type = "cartesian_tracking";  ///< cartesian_tracking, walkthrough or tool_excitation
+  std::string type = "cartesian_tracking";  ///< cartesian_tracking, walkthrough, tool_excitation or guiding
   double duration = 20.0;           ///< s
   std::string robot = "ur5";        ///< name in models/robots or a file path
   std::string tool = "spray_gun";   ///< name in models/tools, a path, or "none"
@@ -88,6 +105,7 @@ struct Scenario {
   LissajousParams trajectory;          ///< cartesian_tracking
   WalkthroughScenario walkthrough;     ///< walkthrough
   ExcitationScenario excitation;       ///< tool_excitation
+  GuidingScenario guiding;             ///< guiding
   bool operator_enabled = false;
   sim::HandBehaviour operator_behaviour;
   /// Hand-intent offset from the reference handle point over time (world frame, m).

@@ -14,6 +14,7 @@
 #include "tandem/app/tracking_controller.hpp"
 #include "tandem/app/walkthrough_runner.hpp"
 #include "tandem/app/excitation_runner.hpp"
+#include "tandem/app/guiding_runner.hpp"
 #include "tandem/core/so3.hpp"
 
 namespace tandem::app {
@@ -220,6 +221,7 @@ Scenario with_options(Scenario s, const RunOptions& o) {
 RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   if (s.type == "walkthrough") return run_walkthrough(s, o);
   if (s.type == "tool_excitation") return run_excitation(s, o);
+  if (s.type == "guiding") return run_guiding(s, o);
   const model::RobotDescription& robot = s.robot_description;
   const Pose X_flange_tcp =
       robot.flange_to_tool_mount() * (s.tool_description ? s.tool_description->tcp : Pose());

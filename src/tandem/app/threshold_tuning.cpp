@@ -72,6 +72,10 @@ PsiLog read_psi_log(const std::filesystem::path& file, double period_if_no_time)
     if (!(T > 0)) throw ConfigError(file.string(), "t", fmt::format("{}", T), "increasing time stamps");
     log.sample_period = T;
   }
+  // Leading zeros are the time before the robot was guided (ψ is not computed there): not data.
+  const auto first = std::find_if(log.psi.begin(), log.psi.end(), [](double x) { return x != 0.0; });
+  log.skipped_leading = static_cast<std::size_t>(first - log.psi.begin());
+  log.psi.erase(log.psi.begin(), first);
   return log;
 }
 

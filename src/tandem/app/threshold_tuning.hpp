@@ -15,6 +15,7 @@ namespace tandem::app {
 struct PsiLog {
   std::vector<double> psi;
   double sample_period = 0.001;
+  std::size_t skipped_leading = 0;  ///< leading ψ = 0 samples dropped (robot not guided yet)
 };
 PsiLog read_psi_log(const std::filesystem::path& file, double period_if_no_time);
 

@@ -7,6 +7,8 @@
 #include <fmt/format.h>
 
 #include "tandem/app/csv_log.hpp"
+#include "tandem/app/polyline_distance.hpp"
+#include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/painting_path.hpp"
 #include "tandem/app/progress_bar.hpp"
 #include "tandem/app/report_html.hpp"
@@ -20,47 +22,6 @@
 namespace tandem::app {
 
 namespace {
-
-/// Distance from p to the polyline `path`, searching near the last match (the played-back
-/// point moves along the taught path), widening to the whole path when the window misses.
-class PolylineDistance {
- public:
-  explicit PolylineDistance(std::vector<Vec3> path) : path_(std::move(path)) {}
-  double operator()(const Vec3& p) {
-    const std::size_t n = path_.size();
-    if (n < 2) return n ? (p - path_[0]).norm() : 0.0;
-    const std::size_t lo = hint_ > 2000 ? hint_ - 2000 : 0, hi = std::min(n - 1, hint_ + 2000);
-    double best = 1e18;
-    std::size_t best_i = hint_;
-    for (std::size_t i = lo; i < hi; ++i) {
-      const Vec3 a = path_[i], ab = path_[i + 1] - a;
-      const double L2 = ab.squaredNorm();
-      const double u = L2 > 0 ? std::clamp((p - a).dot(ab) / L2, 0.0, 1.0) : 0.0;
-      const double d = (a + u * ab - p).norm();
-      if (d < best) {
-        best = d;
-        best_i = i;
-      }
-    }
-    hint_ = best_i;
-    return best;
-  }
-
- private:
-  std::vector<Vec3> path_;
-  std::size_t hint_ = 0;
-};
-
-struct Accumulator {
-  double sum2 = 0, peak = 0;
-  long n = 0;
-  void add(double x) {
-    sum2 += x * x;
-    peak = std::max(peak, std::abs(x));
-    ++n;
-  }
-  double rms() const { return n ? std::sqrt(sum2 / static_cast<double>(n)) : 0.0; }
-};
 
 enum class Phase { teach, pause, approach, playback, done };
 

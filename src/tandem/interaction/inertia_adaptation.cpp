@@ -8,6 +8,13 @@ namespace tandem::interaction {
 
 InertiaAdaptation::InertiaAdaptation(const InertiaAdaptationParams& p) : p_(p), tank_(p.tank) {
   validate_params(p_, "InertiaAdaptationParams");
+  const auto positive = [](const Vec6& x) { return x.allFinite() && (x.array() > 0.0).all(); };
+  if (!positive(p_.inertia))
+    throw ConfigError("InertiaAdaptationParams", "inertia", "non-positive", "M(0) > 0 on every DOF");
+  if (!p_.damping.allFinite() || (p_.damping.array() < 0.0).any())
+    throw ConfigError("InertiaAdaptationParams", "damping", "negative", "D(0) >= 0 on every DOF");
+  if (!(std::isfinite(p_.threshold) && p_.threshold > 0.0))
+    throw ConfigError("InertiaAdaptationParams", "threshold", fmt::format("{:g}", p_.threshold), "epsilon > 0");
   if (std::abs(p_.weights.sum() - 1.0) > 1e-9)
     throw ConfigError("InertiaAdaptationParams", "weights", fmt::format("sum {:g}", p_.weights.sum()),
                       "weights that sum to 1 (eq. 3.30)");

@@ -21,6 +21,8 @@
 
 namespace tandem::interaction {
 
+/// M(0), D(0) and ε are not read from configuration files: a controller that owns an
+/// adaptation takes them from its admittance and its oscillation index (one value, one place).
 struct InertiaAdaptationParams {
   Vec6 inertia{1, 1, 1, 0.1, 0.1, 0.1};       ///< M(0), kg, kg·m² (thesis sec. 3.5)
   Vec6 damping{4, 4, 4, 0.4, 0.4, 0.4};       ///< D(0), N·s/m, N·m·s/rad
@@ -35,15 +37,12 @@ struct InertiaAdaptationParams {
 
   template <class V>
   void visit(V& v) {
-    v("inertia", inertia, Range::open_closed(0.0, 1e4), "kg, kg·m²");
-    v("damping", damping, Range::closed(0.0, 1e6), "N·s/m, N·m·s/rad");
     v("forgetting", forgetting, Range::open_closed(0.0, 1.0));
     v("forgetting_time_unit", forgetting_time_unit, Range::positive(), "s");
     v("interval", interval, Range::open_closed(0.0, 1.0), "s");
     v("max_increase", max_increase, Range::non_negative(), "kg, kg·m²");
     v("weights", weights, Range::closed(0.0, 1.0));
     v("velocity_bounds", velocity_bounds, Range::positive(), "m/s, rad/s");
-    v("threshold", threshold, Range::positive());
     v.section("tank", tank);
   }
 };

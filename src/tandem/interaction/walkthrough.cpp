@@ -33,8 +33,10 @@ WalkthroughController::WalkthroughController(const model::RobotDescription& robo
       sensing_(robot, tool, p.sensing),
       admittance_(p.admittance),
       interlocks_(p.interlocks),
+      stability_(p.stability, p.admittance.inertia, p.admittance.damping),
       limiter_(robot, p.limit_margin),
-      q_cmd_(robot.home) {
+      q_cmd_(robot.home),
+      q_prev_(robot.home) {
   validate_params(p_, "WalkthroughParams");
 }
 
@@ -46,7 +48,11 @@ void WalkthroughController::note(WalkthroughEvent e) noexcept {
 Status WalkthroughController::reset(const JointVec& q, const Wrench& ft_at_rest) noexcept {
   if (q.size() != q_cmd_.size() || !q.allFinite()) return Status::invalid_input;
   q_cmd_ = q;
+  q_prev_ = q;
   limiter_.reset(q);
+  stability_.reset();
+  sensing_.kinematics().cartesian_bounds(q, JointVec::Zero(q.size()), bounds_);
+  admittance_.set_inertia_damping(p_.admittance.inertia, p_.admittance.damping);
   sensing_.reset(q);
   interlocks_.reset();
   admittance_.reset(sensing_.kinematics().fk(q));
@@ -71,12 +77,39 @@ Status WalkthroughController::hold(WalkthroughOutput& out, Status s) noexcept {
   admittance_.sync(sensing_.kinematics().fk(q_cmd_), Vec6::Zero());
   admittance_.halt();
   limiter_.reset(q_cmd_);  // resume from rest, not from the velocity before the hold
-  limiter_.reset(q_cmd_);  // resume from rest, not from the velocity before the hold
   out.q_command = q_cmd_;
   out.admittance = admittance_.state();
+  stability_.current(out.stability);
   out.guiding = false;
   out.status = s;
   return s;
+}
+
+void WalkthroughController::adapt_stability(const WalkthroughInput& in, WalkthroughOutput& out) noexcept {
+  // Measured TCP motion from the estimated sensor-frame motion (rigid body, r = p_T - p_S).
+  const auto& sm = out.sensing.sensor;
+  const Vec3 r = out.sensing.X_WT.position - out.sensing.X_WS.position;
+  const Vec3& w = sm.angular_velocity;
+  StabilityInput si;
+  si.measured_velocity << sm.velocity + w.cross(r), w;
+  si.measured_acceleration << sm.acceleration + sm.angular_acceleration.cross(r) + w.cross(w.cross(r)),
+      sm.angular_acceleration;
+  // ψ compares with the set-point the robot was asked to follow, i.e. the admittance's state.
+  const AdmittanceState& a = admittance_.state();
+  si.setpoint_velocity = a.velocity;
+  si.setpoint_acceleration = a.acceleration;
+  JointVec qd = in.qd;
+  if (qd.size() != in.q.size() || !qd.allFinite()) qd = (in.q - q_prev_) / in.dt;
+  q_prev_ = in.q;
+  model::CartesianBounds bounds;
+  if (sensing_.kinematics().cartesian_bounds(in.q, qd, bounds) == Status::ok) bounds_ = bounds;
+  si.velocity_bound = bounds_.velocity;
+  si.acceleration_bound = bounds_.acceleration;
+  si.contact_wrench = out.sensing.wrench_tcp_W;
+  si.axes_enabled = p_.admittance.axes_enabled;
+  si.dt = in.dt;
+  if (stability_.update(si, out.stability) == Status::ok)
+    admittance_.set_inertia_damping(out.stability.inertia, out.stability.damping);
 }
 
 Status WalkthroughController::update(const WalkthroughInput& in, WalkthroughOutput& out) noexcept {
@@ -134,6 +167,7 @@ Status WalkthroughController::update(const WalkthroughInput& in, WalkthroughOutp
   if (lock == Status::limited)
     return hold(out, Status::ok);  // enabling released: hold, not a fault
 
+  adapt_stability(in, out);
   Status s = admittance_.update(F, in.dt, out.admittance);
   const model::IkResult ik = sensing_.kinematics().ik(out.admittance.setpoint, q_cmd_);
   JointVec q_next = q_cmd_;

@@ -1,8 +1,10 @@
 #pragma once
 /// The walk-through programming cycle of thesis ch. 2 (fig. 2.2), one call per control period:
 /// measured joints + F/T reading -> FK -> Kalman estimate of the sensor motion -> dynamic tool
-/// compensation (eq. 2.3-2.8) -> interlocks -> Cartesian admittance (eq. 2.2) -> inverse
-/// kinematics -> joint limits -> joint position set-points. Real-time safe.
+/// compensation (eq. 2.3-2.8) -> interlocks -> stability adaptation of M and D (ch. 3: ψ of
+/// eq. 3.8 with the Cartesian bounds of eq. 3.1-3.2, Algorithm 1, or a baseline) -> Cartesian
+/// admittance (eq. 2.2 / 3.4) -> inverse kinematics -> joint limits -> joint position
+/// set-points. Real-time safe.
 ///
 /// Faults (NaN/Inf or saturated wrench, a pose jump, a lost F/T packet, a tripped interlock):
 /// the cycle returns `fault`, the robot holds the last set-point, the admittance stops, and
@@ -14,6 +16,7 @@
 #include "tandem/interaction/admittance.hpp"
 #include "tandem/interaction/contact_sensing.hpp"
 #include "tandem/interaction/interlocks.hpp"
+#include "tandem/interaction/stability_adaptation.hpp"
 #include "tandem/motion/joint_limiter.hpp"
 
 namespace tandem::interaction {
@@ -22,6 +25,7 @@ struct WalkthroughParams {
   AdmittanceParams admittance;
   ContactSensingParams sensing;
   InterlockParams interlocks;
+  StabilityParams stability;   ///< ch. 3; method none keeps M(0), D(0)
   double limit_margin = 0.95;  ///< fraction of the joint velocity/acceleration limits used
 
   template <class V>
@@ -29,6 +33,7 @@ struct WalkthroughParams {
     v.section("admittance", admittance);
     v.section("sensing", sensing);
     v.section("interlocks", interlocks);
+    v.section("stability", stability);
     v("limit_margin", limit_margin, Range::open_closed(0.0, 1.0));
   }
 };
@@ -39,6 +44,9 @@ struct WalkthroughInput {
   bool ft_valid = true;  ///< false: the sensor packet of this period was lost
   bool enabling = true;  ///< the dead-man switch on the handle
   double dt = 0.001;     ///< s since the last call
+  /// Measured joint velocities, rad/s, for the J̇q̇ term of the bounds (eq. 3.2); leave empty
+  /// (size 0) to use the difference of successive measured positions.
+  JointVec qd = JointVec();
 };
 
 enum class WalkthroughEvent : std::uint8_t {
@@ -60,6 +68,7 @@ struct WalkthroughOutput {
   InterlockTrip trip = InterlockTrip::none;
   ContactReading sensing;
   AdmittanceState admittance;
+  StabilityOutput stability;  ///< ψ, detection, M and D used this period, tank energy
 };
 
 class WalkthroughController {
@@ -85,17 +94,22 @@ class WalkthroughController {
   const EventRecord& event(std::size_t i) const noexcept { return events_[i]; }
   std::size_t stored_events() const noexcept { return std::min(event_count_, kMaxEvents); }
   const ContactSensing& sensing() const noexcept { return sensing_; }
+  const StabilityAdaptation& stability() const noexcept { return stability_; }
 
  private:
   void note(WalkthroughEvent e) noexcept;
+  void adapt_stability(const WalkthroughInput& in, WalkthroughOutput& out) noexcept;
   Status hold(WalkthroughOutput& out, Status s) noexcept;
 
   WalkthroughParams p_;
   ContactSensing sensing_;
   Admittance admittance_;
   Interlocks interlocks_;
+  StabilityAdaptation stability_;
   motion::JointLimiter limiter_;
   JointVec q_cmd_;
+  JointVec q_prev_;  // last measured q, for the velocity when the input has none
+  model::CartesianBounds bounds_;  // eq. 3.1-3.2 at the last configuration where they were defined
   double time_ = 0.0;
   bool interlock_noted_ = false;
   std::array<EventRecord, kMaxEvents> events_{};

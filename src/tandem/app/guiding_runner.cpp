@@ -1,0 +1,290 @@
+#include "tandem/app/guiding_runner.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "tandem/app/csv_log.hpp"
+#include "tandem/app/polyline_distance.hpp"
+#include "tandem/app/progress_bar.hpp"
+#include "tandem/app/report_html.hpp"
+#include "tandem/app/rms_accumulator.hpp"
+#include "tandem/app/run_folder.hpp"
+#include "tandem/app/svg_plot.hpp"
+#include "tandem/interaction/walkthrough.hpp"
+#include "tandem/sim/cell.hpp"
+
+namespace tandem::app {
+
+namespace {
+
+constexpr double kZeroCrossingBand = 0.005;  // m/s
+
+/// The whole guided task as one cell component at the control rate.
+class GuidingProgram : public sim::CellController {
+ public:
+  GuidingProgram(const Scenario& s, const GuidingTask& task, double period, GuidingRun& run)
+      : s_(s),
+        task_(task),
+        period_(period),
+        run_(run),
+        controller_(s.robot_description, *s.tool_description, s.guiding.controller),
+        drawn_(task.drawn_path(400)),
+        track_(drawn_) {
+    const auto n = static_cast<std::size_t>(s.duration / period) + 16;
+    for (auto* v : {&run_.t, &run_.velocity, &run_.psi, &run_.psi_velocity, &run_.psi_acceleration, &run_.detected, &run_.inertia, &run_.tank,
+                    &run_.baseline_index, &run_.force, &run_.stiffness, &run_.tcp_x, &run_.tcp_y, &run_.tcp_z,
+                    &run_.intent_x, &run_.intent_y, &run_.intent_z})
+      v->reserve(n);
+    const auto& tank = s.guiding.controller.stability.adaptation.tank;
+    run_.metrics.tank_floor = tank.min_energy;
+    run_.metrics.min_tank_energy = passive() ? tank.initial_state * tank.initial_state / 2 : 0.0;
+    for (int j = 0; j < 3; ++j) axes_[j] = s.guiding.controller.admittance.axes_enabled[j] > 0.5;
+  }
+  double period() const override { return period_; }
+  bool passive() const { return s_.guiding.controller.stability.method == "passive"; }
+
+  void tick(sim::Cell& cell) override {
+    const double t = cell.time();
+    const sim::RobotState st = cell.read_joint_state();
+    const Wrench ft = cell.read_ft();
+    if (first_) {
+      controller_.reset(st.q, ft);
+      first_ = false;
+    }
+    // The person paces the task by how well the robot follows.
+    const Vec3 handle = cell.handle_position();
+    const double lag = (handle - task_.position(tau_)).norm();
+    const double tau_next = t < task_.params().start_time ? t : task_.advance(tau_, lag, period_);
+    const double rate = (tau_next - tau_) / period_;
+    tau_ = tau_next;
+    const Vec3 intent = task_.position(tau_);
+    cell.set_hand_intent(intent, task_.rate(tau_) * rate);
+
+    interaction::WalkthroughInput in{st.q, ft, true, cell.hand()->behaviour().grasping(t), period_};
+    interaction::WalkthroughOutput out;
+    controller_.update(in, out);
+    cell.command_joint_positions(out.q_command);
+
+    // True TCP velocity (finite difference at the control rate) for the metrics.
+    const Vec3 x = cell.tcp_pose().position;
+    const Vec3 v = have_last_ ? Vec3((x - last_x_) / period_) : Vec3::Zero();
+    last_x_ = x;
+    have_last_ = true;
+    const auto& so = out.stability;
+    if (passive() && out.guiding) run_.metrics.min_tank_energy = std::min(run_.metrics.min_tank_energy, so.tank_energy);
+    if (so.detected && run_.metrics.first_detection < 0) run_.metrics.first_detection = t;
+    run_.metrics.max_inertia = std::max(run_.metrics.max_inertia, so.inertia.head<3>().maxCoeff());
+
+    const bool running = t >= task_.params().start_time && !done_;
+    if (running) {
+      force_.add(out.sensing.wrench_tcp_W.head<3>().norm());
+      for (int j = 0; j < 3; ++j)
+        if (axes_[j]) velocity_[j].push_back(v[j]);
+      if (!drawn_.empty() && tau_ >= task_.path_start_tau()) {
+        // The dot: the TCP projected radially onto the sphere (the beam points at the centre).
+        const Vec3 c = task_.sphere_centre();
+        const Vec3 d = c + task_.params().sphere_radius * (x - c).normalized();
+        tracking_.add(track_(d));
+        run_.dot.push_back(d);
+      }
+    }
+    // Done: the task clock has run out and the handle has reached the last intent point.
+    if (!done_ && task_.paced() && tau_ >= task_.duration() && lag < 2 * task_.params().pacing_lag) {
+      done_ = true;
+      run_.metrics.completed = true;
+      run_.metrics.completion_time = t - task_.params().start_time;
+    }
+
+    run_.t.push_back(t);
+    const Vec3 axis = task_.params().task == "push" ? task_.params().push_axis.normalized() : Vec3::UnitX();
+    run_.velocity.push_back(v.dot(axis));
+    run_.psi.push_back(so.psi);
+    run_.psi_velocity.push_back(so.psi_velocity);
+    run_.psi_acceleration.push_back(so.psi_acceleration);
+    run_.detected.push_back(so.detected ? 1.0 : 0.0);
+    run_.inertia.push_back(so.inertia.head<3>().maxCoeff());
+    run_.tank.push_back(so.tank_energy);
+    run_.baseline_index.push_back(so.baseline_index);
+    run_.force.push_back(out.sensing.wrench_tcp_W.head<3>().dot(axis));
+    run_.stiffness.push_back(cell.hand()->behaviour().arm_stiffness(t));
+    run_.tcp_x.push_back(x.x());
+    run_.tcp_y.push_back(x.y());
+    run_.tcp_z.push_back(x.z());
+    run_.intent_x.push_back(intent.x());
+    run_.intent_y.push_back(intent.y());
+    run_.intent_z.push_back(intent.z());
+  }
+
+  bool done() const { return done_; }
+  void finish(double sim_time) {
+    auto& m = run_.metrics;
+    if (!task_.paced()) {
+      m.completed = true;
+      m.completion_time = sim_time - task_.params().start_time;
+    }
+    m.zero_crossings = 0;
+    for (const auto& vj : velocity_) m.zero_crossings += zero_crossings(vj, kZeroCrossingBand);
+    m.force_rms = force_.rms();
+    m.tracking_error_rms = tracking_.rms();
+    m.adaptations = controller_.stability().adaptations();
+    m.episodes = oscillation_episodes(run_.velocity, period_);
+  }
+
+ private:
+  const Scenario& s_;
+  const GuidingTask& task_;
+  double period_;
+  GuidingRun& run_;
+  interaction::WalkthroughController controller_;
+  std::vector<Vec3> drawn_;
+  PolylineDistance track_{drawn_};
+  bool axes_[3] = {true, true, true};
+  std::vector<double> velocity_[3];
+  Accumulator force_, tracking_;
+  double tau_ = 0;
+  bool first_ = true, done_ = false, have_last_ = false;
+  Vec3 last_x_{Vec3::Zero()};
+};
+
+}  // namespace
+
+GuidingRun simulate_guiding(const Scenario& s, bool progress) {
+  const model::RobotDescription& robot = s.robot_description;
+  const model::ToolDescription& tool = *s.tool_description;
+  sim::HandBehaviour hand = s.operator_behaviour;
+  if (hand.grasps.empty()) hand.grasps = {{0.2, s.duration + 1.0}};
+  sim::Cell cell(robot, tool, s.cell, true, hand);
+  const GuidingTask task(s.guiding.task, cell.handle_position());
+  GuidingRun run;
+  const double period = 1.0 / s.controller_rate;
+  run.drawn_path = task.drawn_path(400);
+  GuidingProgram program(s, task, period, run);
+  cell.add_controller(program);
+  ProgressBar bar(s.name, progress);
+  const auto t0 = std::chrono::steady_clock::now();
+  double done_at = -1;
+  while (cell.time() < s.duration) {
+    cell.step();
+    if (program.done() && done_at < 0) done_at = cell.time();
+    if (done_at >= 0 && cell.time() > done_at + 0.3) break;
+    if (cell.steps() % 400 == 0) bar.update(cell.time() / s.duration);
+  }
+  bar.finish();
+  run.metrics.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  run.metrics.sim_time = cell.time();
+  program.finish(cell.time());
+  return run;
+}
+
+RunResult run_guiding(const Scenario& s, const RunOptions& o) {
+  GuidingRun run = simulate_guiding(s, o.progress);
+  const GuidingMetrics& m = run.metrics;
+  RunResult r;
+  r.scenario = s.name;
+  double longest = 0, first_onset = -1, first_settle = -1, first_freq = 0, first_growth = 0;
+  for (const auto& e : m.episodes) longest = std::max(longest, e.end - e.onset);
+  if (!m.episodes.empty()) {
+    first_onset = m.episodes.front().onset;
+    first_settle = m.episodes.front().end - m.episodes.front().onset;
+    first_freq = m.episodes.front().frequency_hz;
+    first_growth = m.episodes.front().growth;
+  }
+  r.metrics = {
+      {"completion_time_s", "task completion time", m.completion_time, "s"},
+      {"completed", "task completed (1) or timed out (0)", m.completed ? 1.0 : 0.0, ""},
+      {"velocity_zero_crossings", "velocity zero crossings (5 mm/s band)", static_cast<double>(m.zero_crossings), ""},
+      {"force_rms", "contact force RMS", m.force_rms, "N"},
+      {"tracking_error_rms_mm", "laser dot to drawn path, RMS", 1e3 * m.tracking_error_rms, "mm"},
+      {"adaptations", "adaptations (inertia increases / baseline raises)", static_cast<double>(m.adaptations), ""},
+      {"max_inertia", "largest translational inertia", m.max_inertia, "kg"},
+      {"min_tank_energy", "lowest tank energy (passive method)", m.min_tank_energy, "J"},
+      {"oscillation_episodes", "oscillation episodes (> 5 Hz, 0.02 m/s RMS)", static_cast<double>(m.episodes.size()), ""},
+      {"first_oscillation_onset_s", "first oscillation: onset", first_onset, "s"},
+      {"first_oscillation_duration_s", "first oscillation: onset to non-oscillating", first_settle, "s"},
+      {"first_oscillation_frequency_hz", "first oscillation: frequency", first_freq, "Hz"},
+      {"first_oscillation_growth", "first oscillation: envelope growth over 0.1 s", first_growth, "x"},
+      {"longest_oscillation_s", "longest oscillation episode", longest, "s"},
+      {"first_detection_s", "first detection (debounced psi > epsilon)", m.first_detection, "s"},
+      {"sim_time_s", "simulated time", m.sim_time, "s"},
+      {"wall_time_s", "wall-clock time", m.wall_time, "s"},
+      {"real_time_factor", "real-time factor", m.sim_time / std::max(m.wall_time, 1e-9), "x"},
+  };
+  if (s.guiding.task.task != "push" && !m.completed)
+    r.failed_checks.push_back(fmt::format("the task was not completed within {:g} s", s.duration));
+  if (s.guiding.controller.stability.method == "passive" && m.min_tank_energy < m.tank_floor)
+    r.failed_checks.push_back(fmt::format("tank energy {:.4f} J below delta {:g} J", m.min_tank_energy, m.tank_floor));
+  if (s.checks.max_oscillation_time > 0 && longest > s.checks.max_oscillation_time)
+    r.failed_checks.push_back(fmt::format("an oscillation lasted {:.3f} s > {:g} s", longest, s.checks.max_oscillation_time));
+
+  r.folder = make_run_folder(o.runs_root, s.name);
+  YAML::Emitter cfg;
+  cfg << s.resolved();
+  write_text_file(r.folder / "config.yaml", std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
+  write_text_file(r.folder / "summary.json", r.to_json().dump(2) + "\n");
+  SignalLog log({"t", "velocity", "psi", "psi_velocity_term", "psi_acceleration_term", "detected", "inertia", "tank_energy", "baseline_index", "force",
+                 "arm_stiffness", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z"},
+                run.t.size() / 2 + 2);
+  const long every = std::max(1L, std::lround(s.controller_rate / s.record_rate));
+  for (std::size_t i = 0; i < run.t.size(); i += static_cast<std::size_t>(every)) {
+    log.new_row();
+    const double row[] = {run.t[i], run.velocity[i], run.psi[i], run.psi_velocity[i], run.psi_acceleration[i], run.detected[i], run.inertia[i], run.tank[i],
+                          run.baseline_index[i], run.force[i], run.stiffness[i], run.tcp_x[i], run.tcp_y[i],
+                          run.tcp_z[i], run.intent_x[i], run.intent_y[i], run.intent_z[i]};
+    for (std::size_t c = 0; c < std::size(row); ++c) log.set(c, row[c]);
+  }
+  log.write_csv(r.folder / "signals.csv");
+
+  std::vector<std::pair<double, double>> bands;
+  for (const auto& e : m.episodes) bands.push_back({e.onset, e.end});
+  const auto eps = s.guiding.controller.stability.index.threshold;
+  std::vector<double> eps_line(run.t.size(), eps);
+  std::vector<PlotSpec> panels = {
+      {"TCP velocity along the guided axis; shaded: oscillation (> 5 Hz)", "time [s]", "velocity [m/s]",
+       {{"velocity", run.t, run.velocity}}, bands},
+      {"Detection index psi (eq. 3.8) and the debounced flag", "time [s]", "psi [-]",
+       {{"psi", run.t, run.psi}, {"threshold epsilon", run.t, eps_line}, {"detected (flag)", run.t, run.detected}},
+       bands},
+      {"Admittance inertia (largest translational)", "time [s]", "inertia [kg]", {{"M", run.t, run.inertia}}, bands},
+      {"Operator arm stiffness", "time [s]", "stiffness [N/m]", {{"K arm", run.t, run.stiffness}}, bands}};
+  const std::string method = s.guiding.controller.stability.method;
+  if (method == "passive")
+    panels.push_back({"Energy tank (eq. 3.16); never below delta", "time [s]", "energy [J]",
+                      {{"T", run.t, run.tank}, {"delta", run.t, std::vector<double>(run.t.size(), m.tank_floor)}},
+                      bands});
+  else if (method != "none")
+    panels.push_back({method == "vibration_index" ? "Vibration index (ref. [18])" : "FFT instability index (ref. [26])",
+                      "time [s]", method == "vibration_index" ? "index [m/s^2]" : "index [N]",
+                      {{"index", run.t, run.baseline_index}}, bands});
+  write_svg(r.folder / "stability.svg", render_svg_stack(panels));
+  std::vector<std::string> figures = {"stability.svg"};
+  if (!run.dot.empty()) {
+    std::vector<double> dx, dy, px, py;
+    for (const auto& d : run.dot) {
+      dx.push_back(d.x());
+      dy.push_back(d.y());
+    }
+    // The drawn path is where the task put it; rebuild it from the start handle position.
+    for (const auto& p : run.drawn_path) {
+      px.push_back(p.x());
+      py.push_back(p.y());
+    }
+    write_svg(r.folder / "tracking.svg",
+              render_svg_plot({"Laser dot on the sphere, seen from above (world x-y)", "x [m]", "y [m]",
+                               {{"drawn path", px, py}, {"laser dot", dx, dy}}, {}}));
+    figures.push_back("tracking.svg");
+  }
+  std::vector<Metric> table;
+  for (const auto& mv : r.metrics) table.push_back({mv.label, mv.value, mv.unit});
+  std::string text = s.description + "\n\nStability method: " + method;
+  text += r.passed() ? "\n\nAll checks passed." : "\n\nFailed checks:";
+  for (const auto& f : r.failed_checks) text += "\n- " + f;
+  write_report_html(r.folder / "report.html",
+                    render_report_html("Tandem run: " + s.name, table,
+                                       {{"Run", text + "\n\nFiles: signals.csv, config.yaml, summary.json.", {}},
+                                        {"Stability", "As thesis fig. 3.10: velocity, detection index with its flag, inertia, tank energy (or the baseline's index).", figures}}));
+  return r;
+}
+
+}  // namespace tandem::app
