@@ -57,7 +57,9 @@ void FftInstabilityIndex::fft() noexcept {
         const auto w = twiddle_[static_cast<std::size_t>(k * stride)];
         auto& a = work_[static_cast<std::size_t>(i + k)];
         auto& b = work_[static_cast<std::size_t>(i + k + half)];
-        const auto t = w * b;
+        // Written out: std::complex's operator* checks for NaN/Inf (C99 Annex G), 5x slower.
+        const std::complex<double> t(w.real() * b.real() - w.imag() * b.imag(),
+                                     w.real() * b.imag() + w.imag() * b.real());
         b = a - t;
         a += t;
       }
@@ -70,17 +72,16 @@ double FftInstabilityIndex::channel_index(int c) noexcept {
   double mean = 0.0;
   for (int i = 0; i < n_; ++i) mean += ring[i];
   mean /= n_;
+  const int mask = n_ - 1;  // n_ is a power of two
   for (int i = 0; i < n_; ++i) {
-    const double x = (ring[(start + i) % n_] - mean) * taper_[static_cast<std::size_t>(i)];
+    const double x = (ring[(start + i) & mask] - mean) * taper_[static_cast<std::size_t>(i)];
     work_[static_cast<std::size_t>(bit_reverse_[static_cast<std::size_t>(i)])] = {x, 0.0};
   }
   fft();
   // One-sided amplitude of bin k: 2 |X_k| / Σ w; the RMS of a sinusoid of amplitude A is A/√2.
-  double power = 0.0;
-  for (int k = first_bin_; k < n_ / 2; ++k) {
-    const double a = 2.0 * std::abs(work_[static_cast<std::size_t>(k)]) / taper_sum_;
-    power += 0.5 * a * a;
-  }
+  double power = 0.0;  // Σ ½ a_k², a_k = 2 |X_k| / Σ w (std::norm: no hypot needed for a square)
+  for (int k = first_bin_; k < n_ / 2; ++k) power += 2.0 * std::norm(work_[static_cast<std::size_t>(k)]);
+  power /= taper_sum_ * taper_sum_;
   // The Hann taper spreads a line over ~1.5 bins of equivalent noise bandwidth: correct it so
   // a pure sinusoid of amplitude A reads A/√2.
   return std::sqrt(power / 1.5);
