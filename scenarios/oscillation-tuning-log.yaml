@@ -12,13 +12,20 @@ duration: 62
 record_rate: 1000
 cell:
   seed: 2
-  encoder_resolution: 2.0e-5   # rad: a real arm's encoders (the LWR 4+ resolves about 1e-5 rad)
+  # 4 ms from set-point to drive: the LWR 4+ behind FRI with the command-smoothing filters of
+  # the thesis's setup (sec. 3.5: admittance at 2 ms, joint commands through nonlinear filters).
+  servo: {delay_cycles: 4}
+
 operator:
   arm_stiffness: [[0, 400], [15, 1500], [30, 600], [45, 1200], [60, 400]]
   arm_damping: 30
 guiding:
   task: {task: push, push_axis: [1, 0, 0], push_amplitude: 0.1, push_frequency: 0.3}
   controller:
+    sensing:
+      # Exact encoders in the cell: a high-bandwidth pose filter (as scenarios/walkthrough-painting.yaml).
+      estimator: {snap_density: 1.0e8, angular_snap_density: 1.0e8, position_noise: 1.0e-6, orientation_noise: 1.0e-6}
+      ft_latency: 0.00082
     admittance:
       inertia: [0.5, 0.5, 0.5, 0.1, 0.1, 0.1]
       damping: [5, 5, 5, 0.4, 0.4, 0.4]

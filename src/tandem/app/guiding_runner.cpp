@@ -129,7 +129,9 @@ class GuidingProgram : public sim::CellController {
     m.force_rms = force_.rms();
     m.tracking_error_rms = tracking_.rms();
     m.adaptations = controller_.stability().adaptations();
-    m.episodes = oscillation_episodes(run_.velocity, period_);
+    OscillationMetricsParams op;
+    op.level = s_.guiding.oscillation_level;
+    m.episodes = oscillation_episodes(run_.velocity, period_, op);
   }
 
  private:
@@ -200,11 +202,11 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
       {"adaptations", "adaptations (inertia increases / baseline raises)", static_cast<double>(m.adaptations), ""},
       {"max_inertia", "largest translational inertia", m.max_inertia, "kg"},
       {"min_tank_energy", "lowest tank energy (passive method)", m.min_tank_energy, "J"},
-      {"oscillation_episodes", "oscillation episodes (> 5 Hz, 0.02 m/s RMS)", static_cast<double>(m.episodes.size()), ""},
+      {"oscillation_episodes", fmt::format("oscillation episodes (> 5 Hz, {:g} m/s RMS)", s.guiding.oscillation_level), static_cast<double>(m.episodes.size()), ""},
       {"first_oscillation_onset_s", "first oscillation: onset", first_onset, "s"},
       {"first_oscillation_duration_s", "first oscillation: onset to non-oscillating", first_settle, "s"},
       {"first_oscillation_frequency_hz", "first oscillation: frequency", first_freq, "Hz"},
-      {"first_oscillation_growth", "first oscillation: envelope growth over 0.1 s", first_growth, "x"},
+      {"first_oscillation_growth", "first oscillation: envelope growth over 0.3 s", first_growth, "x"},
       {"longest_oscillation_s", "longest oscillation episode", longest, "s"},
       {"first_detection_s", "first detection (debounced psi > epsilon)", m.first_detection, "s"},
       {"sim_time_s", "simulated time", m.sim_time, "s"},

@@ -103,8 +103,8 @@ int identify_tool(const std::string& log, bool json) {
   return ok ? kOk : kChecksFailed;
 }
 
-int tune_threshold(const std::string& file, double period, double alpha, const std::string& svg, bool json) {
-  const app::PsiLog log = app::read_psi_log(file, period);
+int tune_threshold(const std::string& file, double period, double alpha, double skip, const std::string& svg, bool json) {
+  const app::PsiLog log = app::read_psi_log(file, period, skip);
   interaction::ThresholdParams p;
   p.alpha = alpha;
   const interaction::ThresholdFit fit = interaction::fit_threshold(log.psi, log.sample_period, p);
@@ -134,7 +134,7 @@ int tune_threshold(const std::string& file, double period, double alpha, const s
               << std::endl;
   } else {
     if (log.skipped_leading > 0)
-      std::cout << fmt::format("skipped {} leading samples with psi = 0 (robot not guided yet)\n", log.skipped_leading);
+      std::cout << fmt::format("skipped the first {} samples (--skip, or psi = 0: robot not guided yet)\n", log.skipped_leading);
     std::cout << fmt::format("threshold (alpha {}): {:.6g}\n", alpha, fit.threshold)
               << fmt::format("  log-normal fit of ln psi: mu {:.6g}, sigma {:.6g} ({} samples, T = {:g} s)\n", fit.mu,
                              fit.sigma, fit.samples, log.sample_period)
@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
   identify->add_flag("--json", id_json, "print one JSON object on stdout");
 
   std::string psi_log, psi_svg;
-  double psi_period = 0.001, psi_alpha = 0.9999;
+  double psi_period = 0.001, psi_alpha = 0.9999, psi_skip = 0.0;
   bool psi_json = false;
   auto* tune = cli.add_subcommand(
       "tune-threshold",
@@ -220,6 +220,9 @@ int main(int argc, char** argv) {
   tune->add_option("log", psi_log, "CSV with a 'psi' column (and 't' in s), or one psi value per line")->required();
   tune->add_option("--period", psi_period, "sample period (s) when the log has no 't' column")->capture_default_str();
   tune->add_option("--alpha", psi_alpha, "CDF level of the threshold")->capture_default_str()->check(CLI::Range(0.5, 0.999999999));
+  tune->add_option("--skip", psi_skip, "seconds at the start of the log to leave out (grasping, robot at rest)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   tune->add_option("--svg", psi_svg, "histogram file (default: <log>.threshold.svg)");
   tune->add_flag("--json", psi_json, "print one JSON object on stdout");
 
@@ -243,7 +246,7 @@ int main(int argc, char** argv) {
   try {
     if (*demo) return run_demo(demo_flags);
     if (*identify) return identify_tool(id_log, id_json);
-    if (*tune) return tune_threshold(psi_log, psi_period, psi_alpha, psi_svg, psi_json);
+    if (*tune) return tune_threshold(psi_log, psi_period, psi_alpha, psi_skip, psi_svg, psi_json);
     if (*run) return run_one(scenario_file, run_flags);
     if (*models) return list_models(models_json);
   } catch (const ConfigError& e) {

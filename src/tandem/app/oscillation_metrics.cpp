@@ -37,7 +37,7 @@ std::vector<OscillationEpisode> oscillation_episodes(const std::vector<double>& 
   const std::vector<double> env = moving_rms(hp, dt, p.envelope_window);
   const int n = static_cast<int>(v.size());
   const int quiet = std::max(1, static_cast<int>(std::lround(p.quiet_time / dt)));
-  const int after = std::max(1, static_cast<int>(std::lround(0.1 / dt)));
+  const int after = std::max(1, static_cast<int>(std::lround(0.3 / dt)));
   std::vector<OscillationEpisode> out;
   int i = 0;
   while (i < n) {
@@ -61,10 +61,12 @@ std::vector<OscillationEpisode> oscillation_episodes(const std::vector<double>& 
     e.ended = i < n;
     e.end = (last_loud + 1) * dt;
     e.growth = env[std::min(n - 1, start + after)] / std::max(env[start], 1e-12);
+    // Frequency at onset (the first 0.3 s): later, saturation can change it.
+    const int stop = std::min({last_loud, start + static_cast<int>(std::lround(0.3 / dt)), n - 1});
     int crossings = 0;
-    for (int k = start + 1; k <= last_loud && k < n; ++k)
+    for (int k = start + 1; k <= stop; ++k)
       if ((hp[k - 1] < 0.0) != (hp[k] < 0.0)) ++crossings;
-    const double span = (last_loud - start + 1) * dt;
+    const double span = (stop - start + 1) * dt;
     e.frequency_hz = span > 0 ? 0.5 * crossings / span : 0.0;
     out.push_back(e);
     ++i;

@@ -10,9 +10,9 @@ namespace tandem::app {
 struct OscillationEpisode {
   double onset = 0;           ///< s: the high-frequency envelope first exceeds the level
   double end = 0;             ///< s: it has stayed below half the level for `quiet_time`
-  double frequency_hz = 0;    ///< dominant frequency (zero crossings of the high-passed signal)
+  double frequency_hz = 0;    ///< at onset: zero crossings of the high-passed signal, first 0.3 s
   double peak_envelope = 0;   ///< m/s: largest RMS envelope in the episode
-  double growth = 0;          ///< envelope 0.1 s after onset / envelope at onset (> 1: growing)
+  double growth = 0;          ///< envelope 0.3 s after onset / envelope at onset (> 1: growing)
   bool ended = true;          ///< false: still oscillating when the signal ends
 };
 

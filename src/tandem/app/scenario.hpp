@@ -84,11 +84,15 @@ struct WalkthroughScenario {
 struct GuidingScenario {
   GuidingTaskParams task;
   interaction::WalkthroughParams controller;
+  /// RMS of the TCP velocity above 5 Hz that counts as oscillating (m/s). Guiding itself leaves
+  /// 2-6 mm/s there (hand tremor-free, but the coupled hand-robot mass rings a little).
+  double oscillation_level = 0.03;
 
   template <class V>
   void visit(V& v) {
     v.section("task", task);
     v.section("controller", controller);
+    v("oscillation_level", oscillation_level, Range::closed(0.001, 1.0), "m/s");
   }
 };
 

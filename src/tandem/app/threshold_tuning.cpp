@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -31,13 +32,19 @@ bool parse_number(const std::string& s, double& v) {
 }
 }  // namespace
 
-PsiLog read_psi_log(const std::filesystem::path& file, double period_if_no_time) {
+PsiLog read_psi_log(const std::filesystem::path& file, double period_if_no_time, double skip_seconds) {
   std::ifstream in(file);
   if (!in) throw ConfigError::file_problem(file.string(), "cannot open file");
   PsiLog log;
   log.sample_period = period_if_no_time;
   std::string line;
-  std::getline(in, line);
+  // Files written on Windows end lines with \r\n: drop the \r.
+  const auto next_line = [&] {
+    if (!std::getline(in, line)) return false;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    return true;
+  };
+  next_line();
   const auto header = split(line);
   int psi_col = -1, t_col = -1;
   for (std::size_t i = 0; i < header.size(); ++i) {
@@ -52,7 +59,7 @@ PsiLog read_psi_log(const std::filesystem::path& file, double period_if_no_time)
       throw ConfigError(file.string(), "psi", line, "a CSV with a 'psi' column, or one number per line", 0);
     log.psi.push_back(v);
   }
-  while (std::getline(in, line)) {
+  while (next_line()) {
     ++line_no;
     if (line.empty()) continue;
     if (psi_col < 0) {
@@ -72,8 +79,11 @@ PsiLog read_psi_log(const std::filesystem::path& file, double period_if_no_time)
     if (!(T > 0)) throw ConfigError(file.string(), "t", fmt::format("{}", T), "increasing time stamps");
     log.sample_period = T;
   }
-  // Leading zeros are the time before the robot was guided (ψ is not computed there): not data.
-  const auto first = std::find_if(log.psi.begin(), log.psi.end(), [](double x) { return x != 0.0; });
+  // The first skip_seconds (e.g. grasping, the robot at rest), and leading zeros (the time before
+  // the robot was guided: ψ is not computed there), are not data.
+  auto first = std::find_if(log.psi.begin(), log.psi.end(), [](double x) { return x != 0.0; });
+  const auto by_time = static_cast<std::ptrdiff_t>(std::llround(std::max(0.0, skip_seconds) / log.sample_period));
+  if (by_time > first - log.psi.begin()) first = log.psi.begin() + std::min<std::ptrdiff_t>(by_time, std::ssize(log.psi));
   log.skipped_leading = static_cast<std::size_t>(first - log.psi.begin());
   log.psi.erase(log.psi.begin(), first);
   return log;

@@ -15,9 +15,10 @@ namespace tandem::app {
 struct PsiLog {
   std::vector<double> psi;
   double sample_period = 0.001;
-  std::size_t skipped_leading = 0;  ///< leading ψ = 0 samples dropped (robot not guided yet)
+  std::size_t skipped_leading = 0;  ///< leading samples dropped (skip_seconds, or ψ = 0: not guided yet)
 };
-PsiLog read_psi_log(const std::filesystem::path& file, double period_if_no_time);
+/// Reads a ψ log; drops the first `skip_seconds` and any leading ψ = 0 samples.
+PsiLog read_psi_log(const std::filesystem::path& file, double period_if_no_time, double skip_seconds = 0.0);
 
 /// SVG histogram of the inliers (density) with the fitted log-normal PDF and the threshold.
 std::string render_threshold_histogram(const interaction::ThresholdFit& fit, const std::vector<double>& psi);

@@ -46,8 +46,15 @@ HandForces OperatorHand::forces(double t, const Vec3& x_h, const Vec3& v_h, cons
   HandForces f;
   f.grasping = b_.grasping(t);
   const double k_arm = b_.arm_stiffness(t), d_arm = b_.arm_damping(t);
-  // The arm pulls the hand towards the intent; the person carries the arm's own weight.
-  f.on_hand = k_arm * (intent_p_ - x_h) + d_arm * (intent_v_ - v_h) - p_.mass * gravity_world();
+  // Co-contraction changes the arm's stiffness, not the force it is applying: the spring force
+  // obeys d/dt F = K(t) d/dt e (e = intent - hand), i.e. K(t) e minus the accumulated K' e, so
+  // stiffening with the hand off its intent does not kick the handle. Constant K: F = K e.
+  const Vec3 e = intent_p_ - x_h;
+  if (have_time_ && t > last_t_) stiffening_offset_ += (k_arm - last_k_) * e;
+  last_t_ = t;
+  last_k_ = k_arm;
+  have_time_ = true;
+  f.on_hand = k_arm * e - stiffening_offset_ + d_arm * (intent_v_ - v_h) - p_.mass * gravity_world();
   if (f.grasping) {
     if (!was_grasping_) {
       grasp_start_ = t;

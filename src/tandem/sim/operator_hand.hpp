@@ -3,7 +3,8 @@
 ///
 /// The hand is a point mass m attached to the hand-intent point by the arm's spring-damper
 /// K_arm(t), D_arm(t) (relaxed: a few hundred N/m; co-contracted: several thousand N/m;
-/// damping tens of N·s/m). While grasping, the hand is coupled to the handle point by the
+/// damping tens of N·s/m). A change of K_arm changes the stiffness, not the force: the spring
+/// force follows dF/dt = K_arm(t) de/dt (co-contraction is balanced; stiffening does not push). While grasping, the hand is coupled to the handle point by the
 /// stiff, damped contact of the grip.
 ///
 /// m is the mass that moves rigidly with the handle: the hand itself, about 0.4-0.6 kg
@@ -78,6 +79,9 @@ class OperatorHand {
   bool was_grasping_ = false;
   double grasp_start_ = 0.0;
   Vec3 grasp_offset_{Vec3::Zero()};
+  Vec3 stiffening_offset_{Vec3::Zero()};  // ∫ K'(t) e dt: force not created by co-contraction
+  double last_t_ = 0.0, last_k_ = 0.0;
+  bool have_time_ = false;
 };
 
 }  // namespace tandem::sim
