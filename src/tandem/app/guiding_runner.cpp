@@ -98,7 +98,9 @@ class GuidingProgram : public sim::CellController {
     }
 
     run_.t.push_back(t);
-    const Vec3 axis = task_.params().task == "push" ? task_.params().push_axis.normalized() : Vec3::UnitX();
+    const Vec3 axis = task_.params().task == "push"       ? task_.params().push_axis.normalized()
+                      : task_.params().task == "brushing" ? Vec3::UnitY()
+                                                          : Vec3::UnitX();
     run_.velocity.push_back(v.dot(axis));
     run_.psi.push_back(so.psi);
     run_.psi_velocity.push_back(so.psi_velocity);
@@ -112,9 +114,10 @@ class GuidingProgram : public sim::CellController {
     run_.tcp_x.push_back(x.x());
     run_.tcp_y.push_back(x.y());
     run_.tcp_z.push_back(x.z());
-    run_.intent_x.push_back(intent.x());
-    run_.intent_y.push_back(intent.y());
-    run_.intent_z.push_back(intent.z());
+    const Vec3 target = task_.tcp_target(tau_);  // comparable with the TCP columns
+    run_.intent_x.push_back(target.x());
+    run_.intent_y.push_back(target.y());
+    run_.intent_z.push_back(target.z());
   }
 
   bool done() const { return done_; }
@@ -129,6 +132,10 @@ class GuidingProgram : public sim::CellController {
     m.force_rms = force_.rms();
     m.tracking_error_rms = tracking_.rms();
     m.adaptations = controller_.stability().adaptations();
+    m.fault_events = static_cast<long>(controller_.event_count());
+    for (std::size_t i = 0; i < controller_.stored_events() && i < 5; ++i)
+      m.first_faults += fmt::format("{}{} at {:.3f} s", i ? ", " : "", interaction::to_string(controller_.event(i).event),
+                                    controller_.event(i).time);
     OscillationMetricsParams op;
     op.level = s_.guiding.oscillation_level;
     m.episodes = oscillation_episodes(run_.velocity, period_, op);
@@ -158,7 +165,7 @@ GuidingRun simulate_guiding(const Scenario& s, bool progress) {
   sim::HandBehaviour hand = s.operator_behaviour;
   if (hand.grasps.empty()) hand.grasps = {{0.2, s.duration + 1.0}};
   sim::Cell cell(robot, tool, s.cell, true, hand);
-  const GuidingTask task(s.guiding.task, cell.handle_position());
+  const GuidingTask task(s.guiding.task, cell.tcp_pose().position, cell.handle_position());
   GuidingRun run;
   const double period = 1.0 / s.controller_rate;
   run.drawn_path = task.drawn_path(400);
@@ -209,6 +216,7 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
       {"first_oscillation_growth", "first oscillation: envelope growth over 0.3 s", first_growth, "x"},
       {"longest_oscillation_s", "longest oscillation episode", longest, "s"},
       {"first_detection_s", "first detection (debounced psi > epsilon)", m.first_detection, "s"},
+      {"fault_events", "controller fault events (interlocks, IK, readings)", static_cast<double>(m.fault_events), ""},
       {"sim_time_s", "simulated time", m.sim_time, "s"},
       {"wall_time_s", "wall-clock time", m.wall_time, "s"},
       {"real_time_factor", "real-time factor", m.sim_time / std::max(m.wall_time, 1e-9), "x"},
@@ -217,6 +225,8 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
     r.failed_checks.push_back(fmt::format("the task was not completed within {:g} s", s.duration));
   if (s.guiding.controller.stability.method == "passive" && m.min_tank_energy < m.tank_floor)
     r.failed_checks.push_back(fmt::format("tank energy {:.4f} J below delta {:g} J", m.min_tank_energy, m.tank_floor));
+  if (m.fault_events > 0)
+    r.failed_checks.push_back(fmt::format("{} controller fault events (first: {})", m.fault_events, m.first_faults));
   if (s.checks.max_oscillation_time > 0 && longest > s.checks.max_oscillation_time)
     r.failed_checks.push_back(fmt::format("an oscillation lasted {:.3f} s > {:g} s", longest, s.checks.max_oscillation_time));
 
@@ -243,7 +253,7 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
   const auto eps = s.guiding.controller.stability.index.threshold;
   std::vector<double> eps_line(run.t.size(), eps);
   std::vector<PlotSpec> panels = {
-      {"TCP velocity along the guided axis; shaded: oscillation (> 5 Hz)", "time [s]", "velocity [m/s]",
+      {"TCP velocity along the main axis of the task; shaded: oscillation (> 5 Hz)", "time [s]", "velocity [m/s]",
        {{"velocity", run.t, run.velocity}}, bands},
       {"Detection index psi (eq. 3.8) and the debounced flag", "time [s]", "psi [-]",
        {{"psi", run.t, run.psi}, {"threshold epsilon", run.t, eps_line}, {"detected (flag)", run.t, run.detected}},

@@ -4,6 +4,7 @@
 /// admittance stable. simulate_guiding() runs without writing anything (the study calls it
 /// many times); run_guiding() also writes the run folder with plots like thesis fig. 3.10.
 
+#include <string>
 #include <vector>
 
 #include "tandem/app/oscillation_metrics.hpp"
@@ -24,6 +25,8 @@ struct GuidingMetrics {
   double tank_floor = 0;         ///< δ, J
   std::vector<OscillationEpisode> episodes;  ///< high-frequency oscillation of the TCP velocity
   double first_detection = -1;   ///< s: first debounced ψ > ε (−1: none)
+  long fault_events = 0;         ///< controller events (interlock trips, bad readings, IK failures)
+  std::string first_faults;      ///< the first few, "kind at t s"
   double wall_time = 0, sim_time = 0;
 };
 

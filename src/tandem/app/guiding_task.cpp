@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
 
 namespace tandem::app {
 
@@ -15,11 +16,15 @@ double min_jerk(double u) {
 }
 }  // namespace
 
-GuidingTask::GuidingTask(const GuidingTaskParams& p, const Vec3& start) : p_(p), start_(start) {
+GuidingTask::GuidingTask(const GuidingTaskParams& p, const Vec3& tcp_start, const Vec3& handle_start)
+    : p_(p), start_(tcp_start), handle_offset_(handle_start - tcp_start) {
   validate_params(p_, "guiding task");
   if (p_.push_axis.norm() < 1e-9)
     throw ConfigError("guiding task", "push_axis", "[0, 0, 0]", "a non-zero direction");
   axis_ = p_.push_axis.normalized();
+  std::mt19937 rng(static_cast<std::uint32_t>(p_.wander_seed));
+  std::uniform_real_distribution<double> u(0.0, 2.0 * std::numbers::pi);
+  for (double& ph : phase_) ph = u(rng);
   // The arc is centred on the point of the sphere facing the start position and sweeps
   // sideways (horizontally), a path the TCP can follow without turning the tool.
   Vec3 toward_start = -p_.sphere_offset;
@@ -39,11 +44,12 @@ double GuidingTask::path_start_tau() const noexcept { return p_.start_time + p_.
 
 double GuidingTask::duration() const noexcept {
   if (p_.task == "push") return std::numeric_limits<double>::infinity();
-  if (p_.task == "brushing") return p_.start_time + p_.strokes * p_.stroke_time + (p_.strokes - 1) * 0.25 * p_.stroke_time;
+  if (p_.task == "brushing")
+    return p_.start_time + 0.5 * p_.stroke_time + p_.strokes * p_.stroke_time + (p_.strokes - 1) * 0.25 * p_.stroke_time;
   return path_start_tau() + 2.0 * p_.path_time;
 }
 
-Vec3 GuidingTask::position(double tau) const noexcept {
+Vec3 GuidingTask::tcp_target(double tau) const noexcept {
   const double t = tau - p_.start_time;
   if (t <= 0.0) return start_;
   if (p_.task == "push") {
@@ -52,15 +58,19 @@ Vec3 GuidingTask::position(double tau) const noexcept {
     return start_ + axis_ * fade * p_.push_amplitude * std::sin(2.0 * std::numbers::pi * p_.push_frequency * t);
   }
   if (p_.task == "brushing") {
-    // Stroke k (x out and back) then a sideways step (y) taking a quarter of a stroke time.
+    // Strokes sideways (world y) between -L/2 and +L/2 around the start, each followed by a
+    // step towards the robot (-x) taking a quarter of a stroke time; first half a stroke to -L/2.
+    const double half = 0.5 * p_.stroke_time;
+    const double L = p_.stroke_length;
+    if (t < half) return start_ + Vec3(0.0, -0.5 * L * min_jerk(t / half), 0.0);
+    const double tt = t - half;
     const double cycle = 1.25 * p_.stroke_time;
-    const int k = std::min(static_cast<int>(t / cycle), p_.strokes - 1);
-    const double tc = t - k * cycle;
-    const double x0 = (k % 2 == 0) ? 0.0 : p_.stroke_length;
-    const double x1 = p_.stroke_length - x0;
-    const double sx = min_jerk(tc / p_.stroke_time);
-    const double sy = k < p_.strokes - 1 ? min_jerk((tc - p_.stroke_time) / (0.25 * p_.stroke_time)) : 0.0;
-    return start_ + Vec3(x0 + (x1 - x0) * sx, p_.stroke_step * (k + sy), 0.0);
+    const int k = std::min(static_cast<int>(tt / cycle), p_.strokes - 1);
+    const double tc = tt - k * cycle;
+    const double y0 = (k % 2 == 0) ? -0.5 * L : 0.5 * L;
+    const double sy = min_jerk(tc / p_.stroke_time);
+    const double sx = k < p_.strokes - 1 ? min_jerk((tc - p_.stroke_time) / (0.25 * p_.stroke_time)) : 0.0;
+    return start_ + Vec3(-p_.stroke_step * (k + sx), y0 - 2.0 * y0 * sy, 0.0);
   }
   // laser_tracking: approach the arc start, then along the arc and back.
   const double r = p_.sphere_radius + p_.standoff;
@@ -70,9 +80,19 @@ Vec3 GuidingTask::position(double tau) const noexcept {
   return arc_point(u, r);
 }
 
+Vec3 GuidingTask::wander(double tau) const noexcept {
+  if (p_.intent_wander <= 0.0 || tau <= p_.start_time) return Vec3::Zero();
+  const double t = tau - p_.start_time, w = 2.0 * std::numbers::pi;
+  const double fade = std::min(1.0, t);  // starts from the hand at rest
+  Vec3 d;
+  for (int j = 0; j < 3; ++j)
+    d[j] = std::sin(w * (0.2 + 0.15 * j) * t + phase_[j]) + 0.5 * std::sin(w * (0.7 + 0.2 * j) * t + phase_[3 + j]);
+  return fade * p_.intent_wander / 1.5 * d;
+}
+
 Vec3 GuidingTask::rate(double tau) const noexcept {
   constexpr double h = 1e-4;  // central difference of the closed forms above: smooth everywhere used
-  return (position(tau + h) - position(std::max(0.0, tau - h))) / (tau + h - std::max(0.0, tau - h));
+  return (tcp_target(tau + h) - tcp_target(std::max(0.0, tau - h))) / (tau + h - std::max(0.0, tau - h));
 }
 
 double GuidingTask::advance(double tau, double lag, double dt) const noexcept {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tandem/app/excitation_runner.hpp"
+#include "tandem/app/oscillation_study.hpp"
 #include "tandem/app/scenario_runner.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/app/threshold_tuning.hpp"
@@ -226,6 +227,24 @@ int main(int argc, char** argv) {
   tune->add_option("--svg", psi_svg, "histogram file (default: <log>.threshold.svg)");
   tune->add_flag("--json", psi_json, "print one JSON object on stdout");
 
+  app::StudyOptions study_opts;
+  bool study_json = false;
+  auto* study = cli.add_subcommand("study", "simulated studies that reproduce the thesis's experiments");
+  study->require_subcommand(1);
+  auto* study_osc = study->add_subcommand(
+      "oscillations",
+      "the user study of thesis ch. 3 in the cell: a seeded population of operators does the laser-tracking\n"
+      "and brushing tasks in control modes 1-3 (tuned adaptation, mis-tuned adaptation, fixed high\n"
+      "parameters); prints metrics per mode with two-way ANOVA p-values (mode x operator), writes\n"
+      "boxplots, and compares the passive method with the two baselines on one operator");
+  study_osc->add_option("--operators", study_opts.operators, "number of simulated operators")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1000));
+  study_osc->add_option("--seed", study_opts.seed, "seed of the population")->capture_default_str();
+  study_osc->add_option("--out", study_opts.runs_root, "folder under which the run folder is created")
+      ->capture_default_str();
+  study_osc->add_flag("--json", study_json, "print one JSON object on stdout");
+
   bool models_json = false;
   auto* models = cli.add_subcommand("models", "list the shipped robots and tools");
   models->add_flag("--json", models_json, "print one JSON object on stdout");
@@ -249,6 +268,15 @@ int main(int argc, char** argv) {
     if (*tune) return tune_threshold(psi_log, psi_period, psi_alpha, psi_skip, psi_svg, psi_json);
     if (*run) return run_one(scenario_file, run_flags);
     if (*models) return list_models(models_json);
+    if (*study_osc) {
+      study_opts.progress = !study_json;  // the bar itself stays off when stderr is not a terminal
+      const app::StudyResult r = app::run_oscillation_study(study_opts);
+      if (study_json)
+        std::cout << r.summary.dump() << std::endl;
+      else
+        std::cout << r.table << "\nrun folder: " << r.folder.string() << "\nreport: " << (r.folder / "report.html").string() << "\n";
+      return kOk;
+    }
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << std::endl;
     return kBadInput;

@@ -474,7 +474,95 @@ void append_svg_open(std::string& out, double height) {
                  kWidth, height);
 }
 
+/// Quantile of sorted data, linear interpolation between order statistics (type 7).
+double sorted_quantile(const std::vector<double>& x, double q) {
+  const double h = q * static_cast<double>(x.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(h));
+  return i + 1 < x.size() ? x[i] + (h - static_cast<double>(i)) * (x[i + 1] - x[i]) : x[i];
+}
+
+void append_boxplot_body(std::string& out, const BoxPlotSpec& spec) {
+  auto it = std::back_inserter(out);
+  std::vector<std::vector<double>> data;
+  double lo = INFINITY, hi = -INFINITY;
+  for (const auto& g : spec.groups) {
+    std::vector<double> v;
+    for (double x : g.values)
+      if (std::isfinite(x) && std::abs(x) < kMaxAbs) v.push_back(x);
+    std::sort(v.begin(), v.end());
+    if (!v.empty()) {
+      lo = std::min(lo, v.front());
+      hi = std::max(hi, v.back());
+    }
+    data.push_back(std::move(v));
+  }
+  if (!(lo <= hi)) lo = 0, hi = 1;
+  const Axis ay = make_axis(lo, hi, kYTicks);
+  const double bottom = kTop + kPlotH;
+  const auto py = [&](double y) { return bottom - (y - ay.lo) / (ay.hi - ay.lo) * kPlotH; };
+  out += "<g class=\"grid\" stroke=\"#d0d0d0\" stroke-width=\"0.6\">\n";
+  for (const double t : ay.ticks)
+    fmt::format_to(it, "<line x1=\"{1}\" y1=\"{0}\" x2=\"{2}\" y2=\"{0}\"/>\n", coord(py(t)), coord(kLeft),
+                   coord(kLeft + kPlotW));
+  out += "</g>\n<g class=\"tick-labels\" fill=\"#333333\" font-size=\"11\">\n";
+  for (const double t : ay.ticks)
+    append_text(out, kLeft - 7, py(t), "class=\"tick-y\" text-anchor=\"end\" dy=\"0.35em\"", tick_label(t, ay));
+  out += "</g>\n";
+  const double slot = kPlotW / static_cast<double>(std::max<std::size_t>(1, data.size()));
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    const double cx = kLeft + slot * (static_cast<double>(i) + 0.5), w = std::min(60.0, 0.5 * slot);
+    const std::string_view colour = kPalette[i % kPalette.size()];
+    append_text(out, cx, bottom + 8, "class=\"box-label\" text-anchor=\"middle\" dy=\"0.8em\"",
+                fmt::format("{} (n={})", spec.groups[i].label, data[i].size()));
+    const auto& v = data[i];
+    if (v.empty()) continue;
+    const double q1 = sorted_quantile(v, 0.25), med = sorted_quantile(v, 0.5), q3 = sorted_quantile(v, 0.75);
+    const double iqr = q3 - q1;
+    double wlo = q1, whi = q3;
+    for (double x : v) {
+      if (x >= q1 - 1.5 * iqr) wlo = std::min(wlo, x);
+      if (x <= q3 + 1.5 * iqr) whi = std::max(whi, x);
+    }
+    fmt::format_to(it, "<g class=\"box\" stroke=\"{}\" stroke-width=\"1.5\">\n", colour);
+    fmt::format_to(it, "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\"/>\n", coord(cx), coord(py(whi)), coord(py(q3)));
+    fmt::format_to(it, "<line x1=\"{0}\" y1=\"{1}\" x2=\"{0}\" y2=\"{2}\"/>\n", coord(cx), coord(py(q1)), coord(py(wlo)));
+    for (double y : {wlo, whi})
+      fmt::format_to(it, "<line x1=\"{0}\" y1=\"{2}\" x2=\"{1}\" y2=\"{2}\"/>\n", coord(cx - w / 4), coord(cx + w / 4), coord(py(y)));
+    fmt::format_to(it, "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\" fill-opacity=\"0.25\"/>\n",
+                   coord(cx - w / 2), coord(py(q3)), coord(w), coord(std::max(py(q1) - py(q3), 0.5)), colour);
+    fmt::format_to(it, "<line class=\"median\" x1=\"{0}\" y1=\"{2}\" x2=\"{1}\" y2=\"{2}\" stroke-width=\"2.5\"/>\n",
+                   coord(cx - w / 2), coord(cx + w / 2), coord(py(med)));
+    for (double x : v)
+      if (x < wlo || x > whi)
+        fmt::format_to(it, "<circle class=\"outlier\" cx=\"{}\" cy=\"{}\" r=\"2.5\" fill=\"none\"/>\n", coord(cx), coord(py(x)));
+    out += "</g>\n";
+  }
+  fmt::format_to(it,
+                 "<rect class=\"frame\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" "
+                 "stroke=\"#333333\" stroke-width=\"1\"/>\n",
+                 coord(kLeft), coord(kTop), coord(kPlotW), coord(kPlotH));
+  append_text(out, kWidth / 2, 22, "class=\"title\" text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\"",
+              spec.title);
+  fmt::format_to(it, "<text class=\"y-label\" text-anchor=\"middle\" transform=\"translate(18,{}) rotate(-90)\">",
+                 coord(kTop + kPlotH / 2));
+  append_escaped(out, spec.y_label);
+  out += "</text>\n";
+}
+
 }  // namespace
+
+std::string render_svg_boxplots(const std::vector<BoxPlotSpec>& plots) {
+  std::string out;
+  append_svg_open(out, kHeight * static_cast<double>(plots.size()));
+  for (std::size_t i = 0; i < plots.size(); ++i) {
+    fmt::format_to(std::back_inserter(out), "<g class=\"plot\" transform=\"translate(0,{})\">\n",
+                   kHeight * static_cast<double>(i));
+    append_boxplot_body(out, plots[i]);
+    out += "</g>\n";
+  }
+  out += "</svg>\n";
+  return out;
+}
 
 std::string render_svg_plot(const PlotSpec& spec) {
   std::string out;

@@ -47,6 +47,23 @@ std::string render_svg_plot(const PlotSpec& spec);
 /// @throws std::invalid_argument as render_svg_plot.
 std::string render_svg_stack(const std::vector<PlotSpec>& plots);
 
+/// One box of a box plot: a label (e.g. "mode 1") and its sample.
+struct BoxGroup {
+  std::string label;
+  std::vector<double> values;  ///< non-finite values are ignored
+};
+
+/// A box plot (Tukey): box from the first to the third quartile, median line, whiskers to the
+/// most extreme values within 1.5 IQR of the box, dots for the values beyond.
+struct BoxPlotSpec {
+  std::string title;
+  std::string y_label;  ///< include the unit
+  std::vector<BoxGroup> groups;
+};
+
+/// Box plots stacked vertically (800x360 px each), on the axes of render_svg_plot.
+std::string render_svg_boxplots(const std::vector<BoxPlotSpec>& plots);
+
 /// Writes render_svg_plot/render_svg_stack output to a file (overwriting it).
 ///
 /// @throws std::runtime_error naming the path on I/O failure.

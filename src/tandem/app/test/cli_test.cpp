@@ -224,3 +224,28 @@ TEST_F(Cli, EveryCommandHasHelp) {
 }
 
 }  // namespace
+
+namespace {
+
+// The simulated user study end to end on a small population: a table with p-values in [0, 1]
+// for both tasks, the tuned threshold, and the plots and CSVs in the run folder.
+TEST_F(Cli, StudyOscillationsWritesTablesAndPlots) {
+  const Result r = tandem("study oscillations --operators 3 --json --out runs", dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["threshold"].get<double>(), 0.0);
+  for (const char* task : {"laser_tracking", "brushing"})
+    for (const auto& [measure, v] : j["anova"][task].items()) {
+      const double p = v["p_mode"].get<double>(), q = v["p_operators"].get<double>();
+      EXPECT_TRUE(p >= 0.0 && p <= 1.0) << task << " " << measure;
+      EXPECT_TRUE(q >= 0.0 && q <= 1.0) << task << " " << measure;
+    }
+  EXPECT_LT(j["comparison"]["passive"]["force_rms"].get<double>(), j["comparison"]["none"]["force_rms"].get<double>());
+  const fs::path folder = j["run_folder"].get<std::string>();
+  for (const char* f : {"study.csv", "anova.csv", "comparison.csv", "boxplots_laser.svg", "boxplots_brushing.svg",
+                        "comparison.svg", "report.html", "summary.json"})
+    EXPECT_TRUE(fs::exists(dir_ / folder / f)) << f;
+  EXPECT_EQ(tandem("study oscillations --operators 1", dir_).code, 2);  // below the minimum
+}
+
+}  // namespace
