@@ -24,6 +24,9 @@ find_package(urdfdom REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+# CBC (MILP of the scheduler) ships no CMake config, only pkg-config.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
 
 # KDL ships no imported target; its headers need Eigen.
 add_library(kdl_iface INTERFACE)

@@ -22,11 +22,17 @@ tandem_module(motion
 tandem_module(interaction
   DEPS tandem_estimation tandem_motion tandem_model)
 
+tandem_module(scheduling
+  DEPS tandem_core PkgConfig::CBC)
+
+tandem_module(prediction
+  DEPS tandem_estimation tandem_core)
+
 tandem_module(sim
   DEPS tandem_model mujoco::mujoco)
 
 tandem_module(app
-  DEPS tandem_sim tandem_interaction nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
+  DEPS tandem_sim tandem_interaction tandem_scheduling tandem_prediction nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
 
 add_executable(tandem app/main.cpp)
 target_compile_options(tandem PRIVATE ${TANDEM_WARNINGS})

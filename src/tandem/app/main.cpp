@@ -8,7 +8,9 @@
 
 #include "tandem/app/excitation_runner.hpp"
 #include "tandem/app/oscillation_study.hpp"
+#include "tandem/app/prediction_commands.hpp"
 #include "tandem/app/scenario_runner.hpp"
+#include "tandem/app/schedule_command.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/app/threshold_tuning.hpp"
 #include "tandem/interaction/tool_identification.hpp"
@@ -249,6 +251,22 @@ int main(int argc, char** argv) {
   auto* models = cli.add_subcommand("models", "list the shipped robots and tools");
   models->add_flag("--json", models_json, "print one JSON object on stdout");
 
+  app::add_prediction_commands(cli);
+
+  app::ScheduleOptions sched_opts;
+  auto* schedule = cli.add_subcommand(
+      "schedule",
+      "split a task model (scenarios/tasks/*.yaml) between people and robots: optimal assignment and\n"
+      "timed sequence (layer 1 MILP, CBC), printed per worker, Gantt chart in the run folder;\n"
+      "--simulate N compares static plan, two-layer scheduling and a greedy scheduler over N cycles");
+  schedule->add_option("tasks", sched_opts.tasks, "task model YAML file")->required();
+  schedule->add_flag("--json", sched_opts.json, "print one JSON object on stdout");
+  schedule->add_option("--out", sched_opts.runs_root, "folder under which the run folder is created")
+      ->capture_default_str();
+  schedule->add_option("--simulate", sched_opts.simulate_cycles, "simulated cycles per method (0: none)")
+      ->check(CLI::Range(0, 100000));
+  schedule->add_option("--seed", sched_opts.seed, "seed of the first simulated cycle")->capture_default_str();
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -277,6 +295,8 @@ int main(int argc, char** argv) {
         std::cout << r.table << "\nrun folder: " << r.folder.string() << "\nreport: " << (r.folder / "report.html").string() << "\n";
       return kOk;
     }
+    if (*schedule) return app::run_schedule_command(sched_opts);
+    if (const auto rc = app::run_prediction_command()) return *rc;
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << std::endl;
     return kBadInput;

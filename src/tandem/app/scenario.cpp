@@ -24,10 +24,11 @@ Scenario load_scenario(const std::filesystem::path& path) {
   s.source_file = path;
   s.name = root.text("name", path.stem().string());
   s.description = root.text("description", "");
-  s.type = root.choice("type", s.type, {"cartesian_tracking", "walkthrough", "tool_excitation", "guiding"});
+  s.type = root.choice("type", s.type, {"cartesian_tracking", "walkthrough", "tool_excitation", "guiding", "scheduling"});
   const bool walkthrough = s.type == "walkthrough";
   const bool excitation = s.type == "tool_excitation";
   const bool guiding = s.type == "guiding";
+  const bool scheduling = s.type == "scheduling";
   if (walkthrough) s.robot = "ga2000";
   // A walk-through run lasts as long as its painting path, pause and playback take.
   if (!walkthrough && !excitation) s.duration = root.number("duration", s.duration, Range::closed(0.1, 3600.0));
@@ -44,6 +45,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     s.duration = s.excitation.duration;
   } else if (guiding) {
     if (auto g = root.find("guiding")) read_params(*g, s.guiding);
+  } else if (scheduling) {
+    if (auto g = root.find("scheduling")) read_params(*g, s.scheduling);
   } else if (auto t = root.find("trajectory")) {
     read_params(*t, s.trajectory);
   }
@@ -68,8 +71,19 @@ Scenario load_scenario(const std::filesystem::path& path) {
               "a rate whose period is a whole multiple of cell.physics_dt");
   if (s.record_rate > s.controller_rate)
     root.fail("record_rate", root.value_text("record_rate"), "at most controller_rate");
-  if (!walkthrough && !excitation && !guiding && s.trajectory.ramp_time * 2 > s.duration)
+  if (!walkthrough && !excitation && !guiding && !scheduling && s.trajectory.ramp_time * 2 > s.duration)
     root.fail("trajectory", root.value_text("trajectory"), "ramp_time at most half the duration");
+
+  if (scheduling) {
+    // The task model, validated now (a cycle, a task nobody can do, ... is an input error).
+    if (s.scheduling.tasks.empty()) root.fail("scheduling", "(no tasks)", "scheduling.tasks: a task model file");
+    std::filesystem::path f = s.scheduling.tasks;
+    if (f.is_relative()) f = path.parent_path() / f;
+    if (!std::filesystem::exists(f))
+      root.fail("scheduling.tasks", s.scheduling.tasks, "an existing task model file (relative to the scenario's folder)");
+    s.task_model = scheduling::load_task_model(f);
+    return s;  // no robot or tool in the cell: the line is simulated at task level
+  }
 
   // The models, so a bad robot or tool name is an input error before anything runs. A
   // name that matches no file is reported against the scenario key; a bad model file
@@ -102,8 +116,10 @@ YAML::Node Scenario::resolved() const {
   n["name"] = name;
   n["description"] = description;
   n["type"] = type;
-  n["robot"] = robot;
-  n["tool"] = tool;
+  if (type != "scheduling") {  // a scheduling run has no robot model in the cell
+    n["robot"] = robot;
+    n["tool"] = tool;
+  }
   n["controller_rate"] = controller_rate;
   n["record_rate"] = record_rate;
   n["cell"] = params_to_yaml(cell);
@@ -115,6 +131,8 @@ YAML::Node Scenario::resolved() const {
   } else if (type == "guiding") {
     n["duration"] = duration;
     n["guiding"] = params_to_yaml(guiding);
+  } else if (type == "scheduling") {
+    n["scheduling"] = params_to_yaml(scheduling);
   } else {
     n["duration"] = duration;
     n["trajectory"] = params_to_yaml(trajectory);

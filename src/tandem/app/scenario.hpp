@@ -13,6 +13,8 @@
 #include "tandem/app/reference_trajectory.hpp"
 #include "tandem/interaction/walkthrough.hpp"
 #include "tandem/motion/joint_playback.hpp"
+#include "tandem/scheduling/line_simulation.hpp"
+#include "tandem/scheduling/task_model.hpp"
 #include "tandem/sim/cell.hpp"
 #include "tandem/sim/operator_hand.hpp"
 #include "tandem/sim/piecewise_linear.hpp"
@@ -96,10 +98,27 @@ struct GuidingScenario {
   }
 };
 
+/// Simulated production cycles with the two-layer scheduler (type: scheduling, thesis ch. 7):
+/// the task model, how many cycles, and how the people and robots on the line behave.
+struct SchedulingScenario {
+  std::string tasks;           ///< task model file: relative to the scenario's folder, or absolute
+  int cycles = 50;             ///< cycles per method (the same random draws for every method)
+  int replan_max_nodes = 200;  ///< branch-and-bound nodes per layer-1 re-plan (bounded work)
+  scheduling::LineSimParams line;
+
+  template <class V>
+  void visit(V& v) {
+    v("tasks", tasks);
+    v("cycles", cycles, Range::closed(1, 100000));
+    v("replan_max_nodes", replan_max_nodes, Range::closed(1, 1e7));
+    v.section("line", line);
+  }
+};
+
 struct Scenario {
   std::string name;
   std::string description;
-  std::string type = "cartesian_tracking";  ///< cartesian_tracking, walkthrough, tool_excitation or guiding
+  std::string type = "cartesian_tracking";  ///< cartesian_tracking, walkthrough, tool_excitation, guiding or scheduling
   double duration = 20.0;           ///< s
   std::string robot = "ur5";        ///< name in models/robots or a file path
   std::string tool = "spray_gun";   ///< name in models/tools, a path, or "none"
@@ -110,6 +129,8 @@ struct Scenario {
   WalkthroughScenario walkthrough;     ///< walkthrough
   ExcitationScenario excitation;       ///< tool_excitation
   GuidingScenario guiding;             ///< guiding
+  SchedulingScenario scheduling;       ///< scheduling (seeds: cell.seed + cycle)
+  std::optional<scheduling::TaskModel> task_model;  ///< scheduling: loaded and validated
   bool operator_enabled = false;
   sim::HandBehaviour operator_behaviour;
   /// Hand-intent offset from the reference handle point over time (world frame, m).

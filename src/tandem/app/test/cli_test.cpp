@@ -249,3 +249,34 @@ TEST_F(Cli, StudyOscillationsWritesTablesAndPlots) {
 }
 
 }  // namespace
+
+namespace {
+
+// `tandem run` on a scheduling scenario: the three methods' metrics and the run folder; a
+// scenario whose task model has a precedence cycle is an input error (exit 2) naming the tasks.
+TEST_F(Cli, RunSchedulingScenarioComparesTheThreeMethods) {
+  const Result r = tandem(std::string("run '") + TANDEM_DATA_DIR + "/scenarios/scheduling-counterweight-line.yaml' --json --out runs", dir_);
+  ASSERT_EQ(r.code, 0) << r.err << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"static_robot_idle_s", "two_layer_robot_idle_s", "greedy_robot_idle_s", "plan_cycle_time_s"})
+    EXPECT_GT(j["metrics"][k].get<double>(), 0.0) << k;
+  EXPECT_EQ(j["metrics"]["plan_proven_optimal"].get<double>(), 1.0);
+  const fs::path folder = dir_ / j["run_folder"].get<std::string>();
+  for (const char* f : {"cycles.csv", "gantt.svg", "gantt-two-layer-cycle1.svg", "idle.svg", "report.html"})
+    EXPECT_TRUE(fs::exists(folder / f)) << f;
+
+  write("cyclic.yaml", R"(name: cyclic
+workers:
+  - {name: person, kind: human}
+tasks:
+  - {name: a, after: [b], by: {person: {duration: 3}}}
+  - {name: b, after: [a], by: {person: {duration: 3}}}
+)");
+  write("s.yaml", "name: s\ntype: scheduling\nscheduling: {tasks: cyclic.yaml, cycles: 2}\n");
+  const Result bad = tandem("run s.yaml --out runs2", dir_);
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.err.find("cycle"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir_ / "runs2"));
+}
+
+}  // namespace

@@ -33,7 +33,10 @@ TEST(Scenario, ShippedScenariosLoad) {
     if (e.path().extension() != ".yaml") continue;
     const Scenario s = load_scenario(e.path());
     EXPECT_FALSE(s.name.empty());
-    EXPECT_EQ(s.robot_description.name, s.robot);
+    if (s.type == "scheduling")  // a task-level line: a task model, no robot in the cell
+      EXPECT_TRUE(s.task_model.has_value()) << e.path();
+    else
+      EXPECT_EQ(s.robot_description.name, s.robot) << e.path();
   }
 }
 

@@ -1,0 +1,85 @@
+// BM_PredictionFrame: one 30 Hz tracker frame through the intention predictor (thesis Alg. 2):
+// Savitzky–Golay segmentation, S-ANN features and RLS-PAA adaptation, and — on the frame that
+// decides — the S-ANN prediction and the minimum-jerk t_f fit. The timed frame is the deciding
+// one (the most expensive); BM_PredictionFrameAverage is the mean over a whole movement.
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "tandem/prediction/intention_predictor.hpp"
+
+namespace {
+
+using namespace tandem;
+using namespace tandem::prediction;
+
+std::vector<TrackerFrame> movement(const RobotTrajectory& robot) {
+  std::vector<TrackerFrame> f;
+  const Vec3 home(1.05, 0.25, 0.05);
+  const double t0 = 1.0, T = 1.1;
+  const Vec3 xf = robot.position(t0 + T);
+  for (double t = 0.0; t < t0 + T + 0.5; t += 1.0 / 30.0)
+    f.push_back({t, minimum_jerk_position(home, xf, t0, t0 + T, t), true});
+  return f;
+}
+
+SannModel model() {
+  SannModel m;
+  m.mlp = Mlp({9, 64, 30}, 5);  // the default size; weights do not change the cost
+  return m;
+}
+
+void BM_PredictionFrame(benchmark::State& st) {
+  const EllipsePath robot(EllipsePathParams{});
+  const SannModel m = model();
+  IntentionPredictor pred(IntentionParams{}, robot, &m);
+  const auto frames = movement(robot);
+  std::size_t decide_at = 0;
+  PredictionOutput out;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    pred.update(frames[i], out);
+    if (out.decided) decide_at = i;
+  }
+  pred.reset();
+  double shift = 0.0;  // stamps keep increasing across repetitions
+  for (auto _ : st) {
+    st.PauseTiming();
+    pred.reset();
+    shift += 100.0;
+    for (std::size_t i = 0; i < decide_at; ++i) {
+      TrackerFrame f = frames[i];
+      f.stamp += shift;
+      pred.update(f, out);
+    }
+    TrackerFrame f = frames[decide_at];
+    f.stamp += shift;
+    st.ResumeTiming();
+    pred.update(f, out);
+    benchmark::DoNotOptimize(out.rms);
+  }
+  if (!out.decided) st.SkipWithError("the timed frame did not decide");
+}
+BENCHMARK(BM_PredictionFrame);
+
+void BM_PredictionFrameAverage(benchmark::State& st) {
+  const EllipsePath robot(EllipsePathParams{});
+  const SannModel m = model();
+  IntentionPredictor pred(IntentionParams{}, robot, &m);
+  const auto frames = movement(robot);
+  PredictionOutput out;
+  std::size_t i = 0;
+  double shift = 0.0;
+  for (auto _ : st) {
+    TrackerFrame f = frames[i];
+    f.stamp += shift;
+    pred.update(f, out);
+    benchmark::DoNotOptimize(out.rms);
+    if (++i == frames.size()) {
+      i = 0;
+      shift += 100.0;  // a long gap: the predictor restarts, as after losing the hand
+    }
+  }
+}
+BENCHMARK(BM_PredictionFrameAverage);
+
+}  // namespace

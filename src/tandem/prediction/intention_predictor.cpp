@@ -1,0 +1,212 @@
+#include "tandem/prediction/intention_predictor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+namespace tandem::prediction {
+
+const char* to_string(Intention i) noexcept {
+  switch (i) {
+    case Intention::none:
+      return "none";
+    case Intention::approaching_robot:
+      return "approaching_robot";
+    case Intention::other_object:
+      return "other_object";
+    case Intention::ignore:
+      return "ignore";
+  }
+  return "?";
+}
+
+namespace {
+const IntentionParams& checked(const IntentionParams& p, const SannModel* model) {
+  validate_params(p, "IntentionParams");
+  validate(p.fit);
+  if (p.approach_threshold >= p.ignore_threshold)
+    throw ConfigError("IntentionParams", "ignore_threshold", std::to_string(p.ignore_threshold),
+                      "greater than approach_threshold = " + std::to_string(p.approach_threshold));
+  if (std::abs(p.segmentation.velocity_filter.sample_period - p.sample_period) > 1e-9)
+    throw ConfigError("IntentionParams", "segmentation.velocity_filter.sample_period",
+                      std::to_string(p.segmentation.velocity_filter.sample_period),
+                      "the tracker period sample_period = " + std::to_string(p.sample_period));
+  if (p.predicted_points > 0) {
+    if (!model)
+      throw ConfigError("IntentionParams", "predicted_points", std::to_string(p.predicted_points),
+                        "0 when no predictor network is given");
+    if (p.predicted_points > model->future_points)
+      throw ConfigError(
+          "IntentionParams", "predicted_points", std::to_string(p.predicted_points),
+          fmt::format("at most the network's future_points = {}", model->future_points));
+    if (std::abs(model->sample_period - p.sample_period) > 1e-6 * p.sample_period)
+      throw ConfigError("predictor network", "sample_period", std::to_string(model->sample_period),
+                        "the tracker period sample_period = " + std::to_string(p.sample_period));
+  }
+  return p;
+}
+}  // namespace
+
+IntentionPredictor::IntentionPredictor(const IntentionParams& p, const RobotTrajectory& robot,
+                                       const SannModel* model)
+    : p_(checked(p, model)), robot_(robot), seg_(p_.segmentation) {
+  int N = 0, M = 0, nf = 0;
+  if (model) {
+    sann_.emplace(*model, p_.adaptation);
+    N = sann_->past_points();
+    M = sann_->future_points();
+    nf = sann_->feature_size();
+  }
+  const int cap = p_.observed_points + p_.segmentation.max_backtrack +
+                  p_.segmentation.velocity_filter.window + M + N + p_.max_fill_gap + 8;
+  hist_x_.assign(static_cast<std::size_t>(cap), Vec3::Zero());
+  hist_t_.assign(static_cast<std::size_t>(cap), 0.0);
+  hist_phi_.assign(model ? static_cast<std::size_t>(cap) : 0u, VecX::Zero(nf));
+  fit_t_.assign(static_cast<std::size_t>(p_.observed_points + p_.predicted_points), 0.0);
+  fit_x_.assign(fit_t_.size(), Vec3::Zero());
+  future_.assign(static_cast<std::size_t>(std::max(M, 1)), Vec3::Zero());
+  past_.assign(static_cast<std::size_t>(std::max(N, 1)), Vec3::Zero());
+  reset();
+}
+
+void IntentionPredictor::reset() noexcept {
+  seg_.reset();
+  next_index_ = 0;
+  start_ = 0;
+  have_last_ = false;
+  decided_ = false;
+  first_ = -1;
+  const long movements = state_.movement;
+  state_ = PredictionOutput{};
+  state_.movement = movements;
+}
+
+void IntentionPredictor::reset_adaptation() noexcept {
+  if (sann_) sann_->reset();
+}
+
+Status IntentionPredictor::update(const TrackerFrame& frame, PredictionOutput& out) noexcept {
+  state_.started = state_.decided = state_.stopped = false;
+  if (!std::isfinite(frame.stamp) || (frame.valid && !frame.position.allFinite())) {
+    ++invalid_frames_;
+    out = state_;
+    return Status::invalid_input;
+  }
+  if (have_last_ && !(frame.stamp > last_stamp_ + 0.5 * p_.sample_period)) {
+    ++out_of_order_frames_;  // duplicate, or older than the last accepted frame
+    out = state_;
+    return Status::invalid_input;
+  }
+  if (!frame.valid) {
+    ++dropped_frames_;  // the gap is bridged (or not) when the hand is seen again
+    out = state_;
+    return Status::ok;
+  }
+  if (have_last_) {
+    // Gap length in samples, compared in double first: a stamp jump of any size (hours, or a
+    // clock reset to a huge value) must reset, not overflow the integer conversion.
+    const double gap = (frame.stamp - last_stamp_) / p_.sample_period;
+    const long steps = gap < p_.max_fill_gap + 1.5 ? std::lround(gap) : p_.max_fill_gap + 2L;
+    const long missing = steps - 1;
+    if (missing > p_.max_fill_gap) {
+      ++gap_resets_;
+      reset();  // abandons the current movement: nothing is decided across the gap
+    } else {
+      const Vec3 x0 = last_x_;
+      const double t0 = last_stamp_;
+      for (long m = 1; m <= missing; ++m) {
+        const double s = static_cast<double>(m) / static_cast<double>(steps);
+        ++filled_samples_;
+        process_sample(t0 + s * (frame.stamp - t0), x0 + s * (frame.position - x0), state_);
+      }
+    }
+  }
+  process_sample(frame.stamp, frame.position, state_);
+  have_last_ = true;
+  last_stamp_ = frame.stamp;
+  last_x_ = frame.position;
+  out = state_;
+  return Status::ok;
+}
+
+void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutput& out) noexcept {
+  const long k = next_index_++;
+  hist_x_[slot(k)] = x;
+  hist_t_[slot(k)] = t;
+  const int N = sann_ ? sann_->past_points() : 0;
+  const int M = sann_ ? sann_->future_points() : 0;
+  if (sann_ && k - start_ + 1 >= N) {
+    // The N past points are contiguous in time but maybe not in the ring: copy them.
+    for (int i = 0; i < N; ++i) past_[static_cast<std::size_t>(i)] = hist_x_[slot(k - N + 1 + i)];
+    sann_->features(past_.data(), hist_phi_[slot(k)]);
+  }
+  const SegmentEvent ev = seg_.push(k, x);
+  auto adapt_at = [&](long j) {  // the prediction made at j is complete at j + M
+    if (!sann_ || j - N + 1 < first_ || j - N + 1 < start_ || j + M > k) return;
+    for (int i = 0; i < M; ++i) future_[static_cast<std::size_t>(i)] = hist_x_[slot(j + 1 + i)];
+    sann_->adapt(hist_phi_[slot(j)], hist_x_[slot(j)], future_.data());
+  };
+  if (ev.started) {
+    first_ = std::max(ev.first_sample, start_);
+    decided_ = false;
+    ++out.movement;
+    out.started = true;
+    out.moving = true;
+    out.intention = Intention::none;
+    out.onset_time = hist_t_[slot(first_)];
+    out.rms = out.final_time = 0.0;
+    out.observed = out.predicted = 0;
+    for (long j = first_ + N - 1; j <= k - M; ++j) adapt_at(j);  // catch up (table 5.1)
+  } else if (out.moving) {
+    adapt_at(k - M);
+  }
+  if (out.moving && !decided_ && k - first_ + 1 >= p_.observed_points) decide(out);
+  if (ev.stopped && out.moving) {
+    out.moving = false;
+    out.stopped = true;
+    if (!decided_ && k - first_ + 1 >= p_.min_points) decide(out);
+  }
+}
+
+void IntentionPredictor::decide(PredictionOutput& out) noexcept {
+  const long k = next_index_ - 1;
+  const int n_obs = static_cast<int>(std::min<long>(k - first_ + 1, p_.observed_points));
+  const long last = first_ + n_obs - 1;
+  int n = 0;
+  for (long j = first_; j <= last; ++j, ++n) {
+    fit_t_[static_cast<std::size_t>(n)] = hist_t_[slot(j)];
+    fit_x_[static_cast<std::size_t>(n)] = hist_x_[slot(j)];
+  }
+  int n_pred = 0;
+  if (sann_ && p_.predicted_points > 0 && last - sann_->past_points() + 1 >= start_) {
+    sann_->predict(hist_phi_[slot(last)], hist_x_[slot(last)], future_.data());
+    const double t_last = hist_t_[slot(last)];
+    for (; n_pred < p_.predicted_points; ++n_pred, ++n) {
+      fit_t_[static_cast<std::size_t>(n)] = t_last + (n_pred + 1) * p_.sample_period;
+      fit_x_[static_cast<std::size_t>(n)] = future_[static_cast<std::size_t>(n_pred)];
+    }
+  }
+  fit_n_ = n;
+  fit_xi_ = hist_x_[slot(first_)];
+  fit_ti_ = hist_t_[slot(first_)];
+  last_fit_ = fit_minimum_jerk(fit_t_.data(), fit_x_.data(), n, fit_xi_, fit_ti_, robot_, p_.fit);
+  decided_ = true;
+  out.decided = true;
+  out.decision_time = hist_t_[slot(k)];
+  out.observed = n_obs;
+  out.predicted = n_pred;
+  out.rms = last_fit_.rms;
+  out.final_time = last_fit_.final_time;
+  if (last_fit_.status == Status::invalid_input)
+    out.intention = Intention::none;
+  else if (last_fit_.rms < p_.approach_threshold)
+    out.intention = Intention::approaching_robot;
+  else if (last_fit_.rms > p_.ignore_threshold)
+    out.intention = Intention::ignore;
+  else
+    out.intention = Intention::other_object;
+}
+
+}  // namespace tandem::prediction

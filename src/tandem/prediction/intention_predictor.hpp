@@ -1,0 +1,167 @@
+#pragma once
+/// Is the operator's hand going for the robot? Thesis Alg. 2 run on a 30 Hz hand tracker:
+///  1. collect the first `observed_points` samples of each sub-movement (segmentation.hpp),
+///  2. append `predicted_points` S-ANN predictions (sann.hpp, adapted online on every sample),
+///  3. fit the minimum-jerk t_f with x_f = the robot end-effector at t_f (minimum_jerk.hpp),
+///  4. RMS norm error < approach_threshold: approaching the robot; > ignore_threshold: ignore
+///     (retracting, or going far from the robot); otherwise another object (sec. 5.5.4).
+/// A movement that stops before `observed_points` samples is decided at its stop with what was
+/// seen, if at least `min_points`.
+///
+/// Tracker frames: NaN/Inf stamps or positions are skipped (invalid_frames), stamps not after
+/// the previous one are skipped (out_of_order_frames), frames flagged invalid are dropouts.
+/// Gaps of up to `max_fill_gap` missing samples are filled by linear interpolation when the
+/// next frame arrives; a longer gap abandons the current movement (gap_resets) — no decision
+/// is ever made on stale data.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "tandem/core/config.hpp"
+#include "tandem/core/status.hpp"
+#include "tandem/core/types.hpp"
+#include "tandem/prediction/minimum_jerk.hpp"
+#include "tandem/prediction/robot_trajectory.hpp"
+#include "tandem/prediction/sann.hpp"
+#include "tandem/prediction/segmentation.hpp"
+
+namespace tandem::prediction {
+
+/// Outcome of Alg. 2 for one movement.
+enum class Intention : std::uint8_t {
+  none = 0,           ///< no decision (yet)
+  approaching_robot,  ///< RMS < approach_threshold: the robot goes on
+  other_object,       ///< in between: the robot pauses (or re-plans)
+  ignore,             ///< RMS > ignore_threshold: retracting or far, the robot goes on
+};
+const char* to_string(Intention i) noexcept;
+
+struct IntentionParams {
+  double sample_period = 1.0 / 30.0;  ///< s, tracker period
+  int observed_points = 20;           ///< tracked points per decision (thesis: 20)
+  /// S-ANN points appended (thesis: 10); ≤ the network's future_points; 0: no network.
+  int predicted_points = 10;
+  int min_points = 8;                ///< fewest points for a decision at a movement's stop
+  double approach_threshold = 0.10;  ///< m, RMS below: approaching the robot (thesis)
+  double ignore_threshold = 0.40;    ///< m, RMS above: ignore (thesis)
+  int max_fill_gap = 3;              ///< missing samples interpolated; more: movement dropped
+  SegmentationParams segmentation;
+  MinJerkFitParams fit;
+  RlsPaaParams adaptation;
+
+  template <class V>
+  void visit(V& v) {
+    v("sample_period", sample_period, Range::positive(), "s");
+    v("observed_points", observed_points, Range::closed(2, 200));
+    v("predicted_points", predicted_points, Range::closed(0, 100));
+    v("min_points", min_points, Range::closed(2, 200));
+    v("approach_threshold", approach_threshold, Range::positive(), "m");
+    v("ignore_threshold", ignore_threshold, Range::positive(), "m");
+    v("max_fill_gap", max_fill_gap, Range::closed(0, 30), "samples");
+    v.section("segmentation", segmentation);
+    v.section("fit", fit);
+    v.section("adaptation", adaptation);
+  }
+};
+
+/// One tracker measurement of the hand (world frame W).
+struct TrackerFrame {
+  double stamp = 0.0;           ///< s, the robot trajectory's clock
+  Vec3 position{Vec3::Zero()};  ///< m
+  bool valid = true;            ///< false: the tracker lost the hand in this frame (dropout)
+};
+
+/// State after one frame.
+struct PredictionOutput {
+  bool moving = false;                    ///< a sub-movement is in progress
+  bool started = false;                   ///< a sub-movement was detected in this frame
+  bool decided = false;                   ///< the current movement was decided in this frame
+  bool stopped = false;                   ///< the current movement ended in this frame
+  Intention intention = Intention::none;  ///< decision of the current / last movement
+  long movement = 0;                      ///< sub-movements detected so far
+  double onset_time = 0.0;     ///< s, stamp of the movement's first (delay-compensated) sample
+  double decision_time = 0.0;  ///< s, stamp of the sample the decision was made at
+  double rms = 0.0;            ///< m, RMS norm error of the decision's fit
+  double final_time = 0.0;     ///< s, fitted t_f
+  int observed = 0;            ///< tracked points used by the decision
+  int predicted = 0;           ///< S-ANN points used by the decision
+};
+
+/// Alg. 2 per frame. update() is real-time safe: no allocation, bounded time.
+class IntentionPredictor {
+ public:
+  /// `robot` must outlive the predictor. `model` may be null when predicted_points = 0.
+  /// Throws ConfigError for invalid parameters or a model that does not fit them (sample period,
+  /// past/future points).
+  IntentionPredictor(const IntentionParams& p, const RobotTrajectory& robot,
+                     const SannModel* model);
+
+  /// Processes one tracker frame (see the file comment). Returns ok, or invalid_input for a
+  /// skipped frame (the output then only repeats the previous state with decided = false).
+  Status update(const TrackerFrame& frame, PredictionOutput& out) noexcept;
+
+  /// Forgets the stream (segmentation, history); keeps the adapted network.
+  void reset() noexcept;
+  /// Also forgets the online adaptation of the network.
+  void reset_adaptation() noexcept;
+
+  long invalid_frames() const noexcept { return invalid_frames_; }
+  long out_of_order_frames() const noexcept { return out_of_order_frames_; }
+  long dropped_frames() const noexcept { return dropped_frames_; }
+  long filled_samples() const noexcept { return filled_samples_; }
+  long gap_resets() const noexcept { return gap_resets_; }
+  /// Adaptation steps of the S-ANN so far.
+  long adaptations() const noexcept { return sann_ ? sann_->adaptations() : 0; }
+
+  /// The points of the last decision's fit (observed then predicted), their stamps, and the fit.
+  int last_fit_size() const noexcept { return fit_n_; }
+  const std::vector<double>& last_fit_times() const noexcept { return fit_t_; }
+  const std::vector<Vec3>& last_fit_points() const noexcept { return fit_x_; }
+  const MinJerkFit& last_fit() const noexcept { return last_fit_; }
+  Vec3 last_fit_start() const noexcept { return fit_xi_; }
+  double last_fit_start_time() const noexcept { return fit_ti_; }
+  const IntentionParams& params() const noexcept { return p_; }
+
+ private:
+  void process_sample(double t, const Vec3& x, PredictionOutput& out) noexcept;
+  void decide(PredictionOutput& out) noexcept;
+  std::size_t slot(long index) const noexcept {
+    return static_cast<std::size_t>(index % static_cast<long>(hist_x_.size()));
+  }
+
+  IntentionParams p_;
+  const RobotTrajectory& robot_;
+  SubmovementSegmenter seg_;
+  std::optional<SemiAdaptiveNet> sann_;
+
+  // Sample history on the 30 Hz grid, by sample index (ring).
+  std::vector<Vec3> hist_x_;
+  std::vector<double> hist_t_;
+  std::vector<VecX> hist_phi_;  // S-ANN features of each sample (valid from start_ + N − 1)
+  long next_index_ = 0;         // index the next sample gets
+  long start_ = 0;              // first index since the last reset
+  bool have_last_ = false;
+  double last_stamp_ = 0.0;
+  Vec3 last_x_{Vec3::Zero()};
+
+  // Current movement.
+  bool decided_ = false;
+  long first_ = -1;
+  PredictionOutput state_;
+
+  // Scratch for the fit and the network.
+  std::vector<double> fit_t_;
+  std::vector<Vec3> fit_x_;
+  std::vector<Vec3> future_;
+  std::vector<Vec3> past_;
+  int fit_n_ = 0;
+  Vec3 fit_xi_{Vec3::Zero()};
+  double fit_ti_ = 0.0;
+  MinJerkFit last_fit_;
+
+  long invalid_frames_ = 0, out_of_order_frames_ = 0, dropped_frames_ = 0, filled_samples_ = 0,
+       gap_resets_ = 0;
+};
+
+}  // namespace tandem::prediction

@@ -1,0 +1,211 @@
+#include "tandem/prediction/intention_predictor.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "tandem/core/malloc_guard.hpp"
+
+namespace tandem::prediction {
+namespace {
+
+constexpr double kDt = 1.0 / 30.0;
+
+/// A stream: rest at `home`, then a minimum-jerk reach starting at t0 that ends at `target(tf)`.
+struct Stream {
+  std::vector<TrackerFrame> frames;
+};
+template <class Target>
+Stream reach(const Vec3& home, double t0, double T, Target target, double noise = 0.0,
+             std::uint32_t seed = 1) {
+  Stream s;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, noise > 0 ? noise : 1.0);
+  const Vec3 xf = target(t0 + T);
+  for (double t = 0.0; t < t0 + T + 1.0; t += kDt) {
+    Vec3 x = minimum_jerk_position(home, xf, t0, t0 + T, t);
+    if (noise > 0) x += Vec3(n(rng), n(rng), n(rng));
+    s.frames.push_back({t, x, true});
+  }
+  return s;
+}
+
+struct Decisions {
+  std::vector<PredictionOutput> decisions;
+  long movements = 0;
+};
+Decisions run(IntentionPredictor& pred, const Stream& s) {
+  Decisions r;
+  PredictionOutput out;
+  for (const auto& f : s.frames) {
+    pred.update(f, out);
+    if (out.decided) r.decisions.push_back(out);
+  }
+  r.movements = out.movement;
+  return r;
+}
+
+IntentionParams no_network() {
+  IntentionParams p;
+  p.predicted_points = 0;
+  return p;
+}
+
+TEST(IntentionPredictor, ReachForTheMovingRobotIsRecognised) {
+  EllipsePath robot(EllipsePathParams{});
+  IntentionPredictor pred(no_network(), robot, nullptr);
+  const Decisions r = run(pred, reach(
+                                    Vec3(1.05, 0.25, 0.05), 2.0, 1.1,
+                                    [&](double t) { return robot.position(t); }, 0.002));
+  ASSERT_EQ(r.decisions.size(), 1u);
+  const auto& d = r.decisions[0];
+  EXPECT_EQ(d.intention, Intention::approaching_robot) << "rms " << d.rms;
+  // The fit starts where the speed crossed the threshold, with the hand already moving while
+  // eq. 5.5 assumes rest there: a few cm of error and an early t_f, still far below 0.10 m.
+  EXPECT_LT(d.rms, 0.05);
+  EXPECT_NEAR(d.final_time, 3.1, 0.2);
+  EXPECT_EQ(d.observed, 20);
+  // Decided 19 samples after the delay-compensated onset, which is where the true speed
+  // crosses 0.2 m/s (30 τ²(1 − τ)² D/T = 0.2 at τ ≈ 0.1, some 0.1 s after the true onset).
+  EXPECT_NEAR(d.decision_time - d.onset_time, 19 * kDt, 1e-9);
+  EXPECT_GT(d.onset_time, 2.0);
+  EXPECT_LT(d.onset_time, 2.0 + 0.2);
+}
+
+TEST(IntentionPredictor, ReachForAnotherObjectIsNotTakenForTheRobot) {
+  EllipsePath robot(EllipsePathParams{});
+  IntentionPredictor pred(no_network(), robot, nullptr);
+  const Vec3 box(0.85, -0.45, 0.10);  // 0.4 m to the side of the robot's path
+  const Decisions r =
+      run(pred, reach(
+                    Vec3(1.05, 0.25, 0.05), 2.0, 0.9, [&](double) { return box; }, 0.002));
+  ASSERT_EQ(r.decisions.size(), 1u);
+  EXPECT_EQ(r.decisions[0].intention, Intention::other_object) << "rms " << r.decisions[0].rms;
+  // Retracting away from the robot: large error, ignored.
+  IntentionPredictor pred2(no_network(), robot, nullptr);
+  const Decisions away = run(pred2, reach(
+                                        Vec3(0.9, 0.1, 0.1), 2.0, 0.8,
+                                        [&](double) { return Vec3(1.5, 0.9, 0.3); }, 0.002));
+  ASSERT_EQ(away.decisions.size(), 1u);
+  EXPECT_EQ(away.decisions[0].intention, Intention::ignore) << "rms " << away.decisions[0].rms;
+}
+
+TEST(IntentionPredictor, BadFramesAreSkippedAndCounted) {
+  EllipsePath robot(EllipsePathParams{});
+  IntentionPredictor clean(no_network(), robot, nullptr), dirty(no_network(), robot, nullptr);
+  const Stream s =
+      reach(Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); });
+  Stream bad;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  int nans = 0, olds = 0, drops = 0;
+  for (std::size_t i = 0; i < s.frames.size(); ++i) {
+    const auto& f = s.frames[i];
+    if (i % 17 == 5) {  // a dropout: the frame is missing, then filled by interpolation
+      bad.frames.push_back({f.stamp, f.position, false});
+      ++drops;
+      continue;
+    }
+    bad.frames.push_back(f);
+    if (i % 23 == 7) {
+      bad.frames.push_back({f.stamp, Vec3(nan, 0, 0), true});
+      ++nans;
+    }
+    if (i % 29 == 3) {
+      bad.frames.push_back({nan, f.position, true});
+      ++nans;
+    }
+    if (i % 31 == 9 && i > 2) {
+      bad.frames.push_back(s.frames[i - 2]);
+      ++olds;
+    }
+    if (i % 37 == 11) {
+      bad.frames.push_back(f);
+      ++olds;
+    }  // duplicate stamp
+  }
+  const Decisions a = run(clean, s), b = run(dirty, bad);
+  EXPECT_EQ(dirty.invalid_frames(), nans);
+  EXPECT_EQ(dirty.out_of_order_frames(), olds);
+  EXPECT_EQ(dirty.dropped_frames(), drops);
+  EXPECT_EQ(dirty.filled_samples(), drops);
+  ASSERT_EQ(a.decisions.size(), 1u);
+  ASSERT_EQ(b.decisions.size(), 1u);
+  EXPECT_EQ(b.decisions[0].intention, a.decisions[0].intention);
+  EXPECT_NEAR(b.decisions[0].rms, a.decisions[0].rms, 0.01);
+}
+
+TEST(IntentionPredictor, ALongGapAbandonsTheMovementWithoutADecision) {
+  EllipsePath robot(EllipsePathParams{});
+  IntentionPredictor pred(no_network(), robot, nullptr);
+  const Stream s =
+      reach(Vec3(1.05, 0.25, 0.05), 2.0, 1.2, [&](double t) { return robot.position(t); });
+  Stream gap;
+  for (const auto& f : s.frames)  // the hand is lost from 2.25 s to 2.6 s, mid-movement
+    if (f.stamp < 2.25 || f.stamp > 2.6) gap.frames.push_back(f);
+  const Decisions r = run(pred, gap);
+  EXPECT_EQ(pred.gap_resets(), 1);
+  for (const auto& d : r.decisions) EXPECT_GT(d.onset_time, 2.6);  // nothing across the gap
+}
+
+TEST(IntentionPredictor, AHugeStampJumpResetsInsteadOfBeingTakenAsContiguous) {
+  // A clock jump far beyond the range of `long` samples (e.g. a tracker clock reset) must be
+  // a gap like any other, never an integer overflow that bridges it.
+  EllipsePath robot(EllipsePathParams{});
+  IntentionPredictor pred(no_network(), robot, nullptr);
+  const Stream s =
+      reach(Vec3(1.05, 0.25, 0.05), 2.0, 1.2, [&](double t) { return robot.position(t); });
+  PredictionOutput out;
+  std::size_t i = 0;
+  for (; i < s.frames.size() && s.frames[i].stamp < 2.4; ++i) pred.update(s.frames[i], out);
+  ASSERT_TRUE(out.moving);
+  ASSERT_EQ(pred.update({1e30, s.frames[i].position, true}, out), Status::ok);
+  EXPECT_EQ(pred.gap_resets(), 1);
+  EXPECT_FALSE(out.decided);
+  EXPECT_FALSE(out.moving);
+}
+
+TEST(IntentionPredictor, UpdateAllocatesNothingWithTheNetwork) {
+  EllipsePath robot(EllipsePathParams{});
+  SannModel m;
+  m.mlp = Mlp({9, 32, 30}, 3);
+  IntentionParams p;
+  IntentionPredictor pred(p, robot, &m);
+  const Stream s = reach(
+      Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
+  PredictionOutput out;
+  int decided = 0;
+  {
+    MallocGuard g;
+    for (const auto& f : s.frames) {
+      pred.update(f, out);
+      decided += out.decided;
+    }
+    pred.update({s.frames.back().stamp + 1.0, Vec3::Zero(), true}, out);  // a long gap
+    EXPECT_EQ(g.count(), 0);
+  }
+  EXPECT_EQ(decided, 1);
+  EXPECT_EQ(pred.last_fit_size(), 30);
+  EXPECT_GT(pred.adaptations(), 0);
+}
+
+TEST(IntentionPredictor, RejectsParametersThatDoNotFitTheNetwork) {
+  EllipsePath robot(EllipsePathParams{});
+  SannModel m;
+  m.mlp = Mlp({9, 8, 30}, 3);
+  IntentionParams p;
+  EXPECT_THROW(IntentionPredictor(p, robot, nullptr), ConfigError);  // needs a network
+  p.predicted_points = 11;
+  EXPECT_THROW(IntentionPredictor(p, robot, &m), ConfigError);  // network predicts 10
+  IntentionParams q;
+  q.ignore_threshold = 0.05;  // below approach_threshold
+  EXPECT_THROW(IntentionPredictor(q, robot, &m), ConfigError);
+  SannModel slow = m;
+  slow.sample_period = 0.1;
+  EXPECT_THROW(IntentionPredictor(IntentionParams{}, robot, &slow), ConfigError);
+}
+
+}  // namespace
+}  // namespace tandem::prediction

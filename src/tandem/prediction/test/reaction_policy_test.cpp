@@ -1,0 +1,61 @@
+#include "tandem/prediction/reaction_policy.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tandem::prediction {
+namespace {
+
+PredictionOutput moving(bool decided = false, Intention i = Intention::none) {
+  PredictionOutput o;
+  o.moving = true;
+  o.decided = decided;
+  o.intention = i;
+  return o;
+}
+
+TEST(ReactionPolicy, PausesForAnotherObjectAndResumesWhenTheHandRetracts) {
+  ReactionPolicy rp(ReactionParams{});
+  EXPECT_EQ(rp.update(0.0, moving(), true), RobotCommand::continue_path);
+  EXPECT_EQ(rp.update(0.1, moving(true, Intention::approaching_robot), true),
+            RobotCommand::continue_path);
+  EXPECT_EQ(rp.update(0.2, moving(true, Intention::other_object), true), RobotCommand::pause);
+  EXPECT_EQ(rp.update(0.3, moving(), true), RobotCommand::pause);
+  PredictionOutput still;  // the hand places the object: still for less than 1.5 s
+  EXPECT_EQ(rp.update(0.4, still, true), RobotCommand::pause);
+  EXPECT_EQ(rp.update(1.0, still, true), RobotCommand::pause);
+  EXPECT_EQ(rp.update(1.2, moving(), true), RobotCommand::pause);
+  EXPECT_EQ(rp.update(1.5, moving(true, Intention::ignore), true), RobotCommand::resume);
+  EXPECT_EQ(rp.update(1.6, moving(), true), RobotCommand::continue_path);
+  EXPECT_EQ(rp.pauses(), 1);
+}
+
+TEST(ReactionPolicy, ResumesAfterTheHandStaysStill) {
+  ReactionParams p;
+  p.resume_after_still = 1.0;
+  ReactionPolicy rp(p);
+  rp.update(0.0, moving(true, Intention::other_object), true);
+  PredictionOutput still;
+  EXPECT_EQ(rp.update(0.5, still, true), RobotCommand::pause);
+  EXPECT_EQ(rp.update(1.4, still, true), RobotCommand::pause);
+  EXPECT_EQ(rp.update(1.5, still, true), RobotCommand::resume);
+  EXPECT_EQ(rp.update(1.6, still, true), RobotCommand::continue_path);
+  // Lost tracking does not count as still.
+  rp.update(2.0, moving(true, Intention::other_object), true);
+  PredictionOutput lost;
+  EXPECT_EQ(rp.update(2.5, lost, false), RobotCommand::pause);
+  EXPECT_EQ(rp.update(5.0, lost, false), RobotCommand::pause);
+  EXPECT_EQ(rp.update(5.1, still, true), RobotCommand::pause);
+  EXPECT_EQ(rp.update(6.2, still, true), RobotCommand::resume);
+}
+
+TEST(ReactionPolicy, OptionallyPausesWhenAMovementIsLost) {
+  ReactionParams p;
+  p.pause_on_tracking_loss = true;
+  ReactionPolicy rp(p);
+  EXPECT_EQ(rp.update(0.0, moving(), false), RobotCommand::pause);
+  ReactionPolicy lax(ReactionParams{});
+  EXPECT_EQ(lax.update(0.0, moving(), false), RobotCommand::continue_path);
+}
+
+}  // namespace
+}  // namespace tandem::prediction
