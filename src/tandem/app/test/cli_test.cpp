@@ -1,8 +1,5 @@
 // End-to-end tests of the tandem binary: exit codes, messages, run folders, JSON output.
-#include <sys/wait.h>
-
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -11,46 +8,17 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "tandem/app/test/cli_fixture.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
+using Result = ::tandem::test::CliResult;
+Result tandem(const std::string& args, const fs::path& cwd) { return ::tandem::test::run_tandem(args, cwd); }
 
-/// Runs the tandem binary with arguments, capturing stdout and stderr.
-Result tandem(const std::string& args, const fs::path& cwd) {
-  const fs::path err_file = cwd / "stderr.txt";
-  const std::string cmd = "cd '" + cwd.string() + "' && '" + TANDEM_BINARY + "' " + args + " 2>'" +
-                          err_file.string() + "'";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int status = pclose(p);
-  std::ifstream e(err_file);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, ss.str()};
-}
-
-class Cli : public ::testing::Test {
+class Cli : public ::tandem::test::CliFixture {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("tandem_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
   std::string demo_with(const std::string& from, const std::string& to) {
     std::ifstream in(std::string(TANDEM_DATA_DIR) + "/scenarios/demo.yaml");
     std::stringstream ss;
@@ -60,7 +28,6 @@ class Cli : public ::testing::Test {
     EXPECT_NE(at, std::string::npos) << from;
     return s.replace(at, from.size(), to);
   }
-  fs::path dir_;
 };
 
 std::size_t lines(const std::string& s) {
