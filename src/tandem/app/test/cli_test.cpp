@@ -183,7 +183,7 @@ TEST_F(Cli, TuneThresholdRecoversTheLogNormalQuantile) {
 
 TEST_F(Cli, EveryCommandHasHelp) {
   for (const char* cmd : {"--help", "demo --help", "run --help", "models --help", "identify-tool --help",
-                          "tune-threshold --help"}) {
+                          "tune-threshold --help", "study --help", "study oscillations --help", "schedule --help"}) {
     const Result r = tandem(cmd, dir_);
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << cmd << ": " << r.out;
