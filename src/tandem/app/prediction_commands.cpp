@@ -441,8 +441,8 @@ SettingResult run_setting(const ReachingDataset& d, const PredictionSetting& st,
 nlohmann::json metrics(const ReachingDataset& d, const SettingResult& r) {
   long n = 0, decided = 0, correct = 0, misses = 0, false_alarms = 0, unsafe = 0, spurious = 0;
   long n_robot = 0, robot_decided = 0;
-  double t_sum = 0, rms_robot = 0, rms_robot_sq = 0;
-  long t_n = 0;
+  double t_sum = 0, t_det_sum = 0, rms_robot = 0, rms_robot_sq = 0;
+  long t_n = 0, receded = 0, receded_object = 0;
   std::map<std::string, std::map<std::string, long>> confusion;
   for (std::size_t i = 0; i < d.sessions.size(); ++i) {
     const auto& s = d.sessions[i];
@@ -458,7 +458,10 @@ nlohmann::json metrics(const ReachingDataset& d, const SettingResult& r) {
         ++decided;
         const auto& o = r.decisions[static_cast<std::size_t>(di)].out;
         t_sum += o.decision_time - m.t_start;
+        t_det_sum += o.decision_time - o.detected_onset_time;
         ++t_n;
+        receded += o.receded;
+        receded_object += o.receded && m.target == ReachTarget::object;
         if (robot) {
           ++robot_decided;
           rms_robot += o.rms;
@@ -493,6 +496,10 @@ nlohmann::json metrics(const ReachingDataset& d, const SettingResult& r) {
           {"unsafe_continues", unsafe},
           {"spurious_decisions", spurious},
           {"mean_decision_time_after_onset_s", t_n ? t_sum / t_n : std::nan("")},
+          {"mean_decision_time_after_detected_onset_s", t_n ? t_det_sum / t_n : std::nan("")},
+          {"mean_detection_delay_s", t_n ? (t_sum - t_det_sum) / t_n : std::nan("")},
+          {"receded_to_ignore", receded},
+          {"receded_to_ignore_object", receded_object},
           {"robot_movements", n_robot},
           {"mean_rms_robot_m", mean_rms},
           {"std_rms_robot_m", sd_rms},
@@ -605,12 +612,13 @@ nlohmann::json eval_prediction(const EvalPredictionOptions& o) {
   nlohmann::json results = nlohmann::json::array();
   PlotSpec acc;
   acc.title = "Alg. 2: accuracy against decision time (observed + predicted points)";
-  acc.x_label = "mean decision time after onset [s]";
+  acc.x_label = "mean decision time after the true onset [s]";
   acc.y_label = "correct [%]";
   std::vector<std::pair<double, double>> pts;
   std::string csv =
-      "setting,person,movement,target,intention,onset_time,decision_time,t_start,rms,final_time,"
-      "observed,predicted\n";
+      "setting,person,movement,target,intention,onset_time,detected_onset_time,decision_time,"
+      "t_start,decision_after_onset,decision_after_detected_onset,rms,final_time,observed,"
+      "predicted,start_distance,receding,receded\n";
   for (const auto& st : settings) {
     const bool plots = st.observed == 20 && st.predicted == 10;
     const SettingResult r = run_setting(d, st, o.params, model ? &*model : nullptr, plots);
@@ -626,10 +634,14 @@ nlohmann::json eval_prediction(const EvalPredictionOptions& o) {
       const sim::ReachingMovement* mv =
           dec.movement >= 0 ? &s.movements[static_cast<std::size_t>(dec.movement)] : nullptr;
       csv += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{},{}\n", st.name(), dec.person, dec.movement,
-          mv ? sim::to_string(mv->target) : "none", prediction::to_string(dec.out.intention),
-          num(dec.out.onset_time), num(dec.out.decision_time), mv ? num(mv->t_start) : "nan",
-          num(dec.out.rms), num(dec.out.final_time), dec.out.observed, dec.out.predicted);
+          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", st.name(), dec.person,
+          dec.movement, mv ? sim::to_string(mv->target) : "none",
+          prediction::to_string(dec.out.intention), num(dec.out.onset_time),
+          num(dec.out.detected_onset_time), num(dec.out.decision_time),
+          mv ? num(mv->t_start) : "nan", mv ? num(dec.out.decision_time - mv->t_start) : "nan",
+          num(dec.out.decision_time - dec.out.detected_onset_time), num(dec.out.rms),
+          num(dec.out.final_time), dec.out.observed, dec.out.predicted, num(dec.out.start_distance),
+          num(dec.out.receding), dec.out.receded ? 1 : 0);
     }
     if (plots && r.robot_plot.have)
       write_svg(
@@ -693,16 +705,19 @@ Cli& cli_state() {
 }
 
 void print_eval_table(const nlohmann::json& s) {
-  std::cout << fmt::format("{:<8} {:>9} {:>8} {:>7} {:>7} {:>7} {:>9} {:>10}\n", "setting",
-                           "accuracy", "decided", "misses", "false", "unsafe", "time [s]",
-                           "RMS rob [m]");
+  // Decision time: after the true onset, and after the detected onset (speed above the start
+  // threshold; the thesis's count).
+  std::cout << fmt::format("{:<8} {:>9} {:>8} {:>7} {:>7} {:>7} {:>10} {:>10} {:>11}\n", "setting",
+                           "accuracy", "decided", "misses", "false", "unsafe", "t true [s]",
+                           "t det [s]", "RMS rob [m]");
   for (const auto& m : s["settings"])
-    std::cout << fmt::format("{:<8} {:>8.1f}% {:>8} {:>7} {:>7} {:>7} {:>9.3f} {:>10.3f}\n",
-                             m["setting"].get<std::string>(), 100 * m["accuracy"].get<double>(),
-                             m["decided"].get<long>(), m["misses"].get<long>(),
-                             m["false_alarms"].get<long>(), m["unsafe_continues"].get<long>(),
-                             m["mean_decision_time_after_onset_s"].get<double>(),
-                             m["mean_rms_robot_m"].get<double>());
+    std::cout << fmt::format(
+        "{:<8} {:>8.1f}% {:>8} {:>7} {:>7} {:>7} {:>10.3f} {:>10.3f} {:>11.3f}\n",
+        m["setting"].get<std::string>(), 100 * m["accuracy"].get<double>(),
+        m["decided"].get<long>(), m["misses"].get<long>(), m["false_alarms"].get<long>(),
+        m["unsafe_continues"].get<long>(), m["mean_decision_time_after_onset_s"].get<double>(),
+        m["mean_decision_time_after_detected_onset_s"].get<double>(),
+        m["mean_rms_robot_m"].get<double>());
   if (s.contains("sann_prediction_error"))
     std::cout << fmt::format("S-ANN prediction RMSE: offline {:.4f} m, adapted {:.4f} m\n",
                              s["sann_prediction_error"]["offline_rmse_m"].get<double>(),
@@ -803,6 +818,22 @@ void add_prediction_commands(CLI::App& cli) {
           "most samples the onset is moved back (0: the thesis's plain delay compensation)")
       ->capture_default_str()
       ->check(CLI::Range(0, 60));
+  c.eval
+      ->add_option("--receding-rule", c.ev.params.receding_rule,
+                   "not in the thesis: 'other object' -> 'ignore' when the hand moves away from "
+                   "the end-effector (true/false)")
+      ->capture_default_str();
+  c.eval
+      ->add_option("--receding-margin", c.ev.params.receding_margin,
+                   "growth of the hand to end-effector distance for the receding rule, m")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  c.eval
+      ->add_option("--receding-start-radius", c.ev.params.receding_start_radius,
+                   "the receding rule only applies to movements starting this close to the "
+                   "end-effector, m")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   c.eval->add_flag("--json", c.json_eval, "print one JSON object on stdout");
 }
 

@@ -156,7 +156,9 @@ void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutpu
     out.moving = true;
     out.intention = Intention::none;
     out.onset_time = hist_t_[slot(first_)];
-    out.rms = out.final_time = 0.0;
+    out.detected_onset_time = hist_t_[slot(std::max(ev.detected_sample, first_))];
+    out.rms = out.final_time = out.receding = out.start_distance = 0.0;
+    out.receded = false;
     out.observed = out.predicted = 0;
     for (long j = first_ + N - 1; j <= k - M; ++j) adapt_at(j);  // catch up (table 5.1)
   } else if (out.moving) {
@@ -199,13 +201,22 @@ void IntentionPredictor::decide(PredictionOutput& out) noexcept {
   out.predicted = n_pred;
   out.rms = last_fit_.rms;
   out.final_time = last_fit_.final_time;
+  // Receding: distance to where the end-effector is at each point's own time.
+  const std::size_t end = static_cast<std::size_t>(n - 1);
+  out.start_distance = (fit_xi_ - robot_.position(fit_ti_)).norm();
+  out.receding = (fit_x_[end] - robot_.position(fit_t_[end])).norm() - out.start_distance;
+  out.receded = false;
   if (last_fit_.status == Status::invalid_input)
     out.intention = Intention::none;
   else if (last_fit_.rms < p_.approach_threshold)
     out.intention = Intention::approaching_robot;
   else if (last_fit_.rms > p_.ignore_threshold)
     out.intention = Intention::ignore;
-  else
+  else if (p_.receding_rule && out.start_distance < p_.receding_start_radius &&
+           out.receding > p_.receding_margin) {
+    out.intention = Intention::ignore;
+    out.receded = true;
+  } else
     out.intention = Intention::other_object;
 }
 

@@ -5,6 +5,13 @@
 ///  3. fit the minimum-jerk t_f with x_f = the robot end-effector at t_f (minimum_jerk.hpp),
 ///  4. RMS norm error < approach_threshold: approaching the robot; > ignore_threshold: ignore
 ///     (retracting, or going far from the robot); otherwise another object (sec. 5.5.4).
+///  5. optional, not in the thesis (`receding_rule`, docs/prediction.md): an "other object"
+///     decision becomes "ignore" when the hand leaves the tool: the movement starts within
+///     `receding_start_radius` of the end-effector and its distance to the end-effector grows by
+///     more than `receding_margin` from the first fitted sample to the last fitted point (the
+///     last S-ANN prediction, or the last tracked point without the network), each compared
+///     with the end-effector at that point's time. Movements that start elsewhere are left to
+///     the thesis rule: objects may lie farther from the moving tool than the start.
 /// A movement that stops before `observed_points` samples is decided at its stop with what was
 /// seen, if at least `min_points`.
 ///
@@ -46,6 +53,11 @@ struct IntentionParams {
   double approach_threshold = 0.10;  ///< m, RMS below: approaching the robot (thesis)
   double ignore_threshold = 0.40;    ///< m, RMS above: ignore (thesis)
   int max_fill_gap = 3;              ///< missing samples interpolated; more: movement dropped
+  /// Not in the thesis: "other object" → "ignore" when the hand leaves the tool (file comment,
+  /// step 5).
+  bool receding_rule = true;
+  double receding_margin = 0.10;        ///< m, growth of the hand–end-effector distance
+  double receding_start_radius = 0.20;  ///< m, the movement must start this close to the tool
   SegmentationParams segmentation;
   MinJerkFitParams fit;
   RlsPaaParams adaptation;
@@ -59,6 +71,9 @@ struct IntentionParams {
     v("approach_threshold", approach_threshold, Range::positive(), "m");
     v("ignore_threshold", ignore_threshold, Range::positive(), "m");
     v("max_fill_gap", max_fill_gap, Range::closed(0, 30), "samples");
+    v("receding_rule", receding_rule);
+    v("receding_margin", receding_margin, Range::non_negative(), "m");
+    v("receding_start_radius", receding_start_radius, Range::non_negative(), "m");
     v.section("segmentation", segmentation);
     v.section("fit", fit);
     v.section("adaptation", adaptation);
@@ -80,12 +95,21 @@ struct PredictionOutput {
   bool stopped = false;                   ///< the current movement ended in this frame
   Intention intention = Intention::none;  ///< decision of the current / last movement
   long movement = 0;                      ///< sub-movements detected so far
-  double onset_time = 0.0;     ///< s, stamp of the movement's first (delay-compensated) sample
+  double onset_time = 0.0;  ///< s, stamp of the movement's first (delay-compensated) sample
+  /// s, stamp of the sample whose filtered speed first exceeded start_speed (the thesis's
+  /// detected start; = onset_time unless the onset was backtracked). The thesis's "0.66 s" is
+  /// counted from here: decision_time − detected_onset_time = (observed − 1) sample periods.
+  double detected_onset_time = 0.0;
   double decision_time = 0.0;  ///< s, stamp of the sample the decision was made at
   double rms = 0.0;            ///< m, RMS norm error of the decision's fit
-  double final_time = 0.0;     ///< s, fitted t_f
-  int observed = 0;            ///< tracked points used by the decision
-  int predicted = 0;           ///< S-ANN points used by the decision
+  /// m, growth of the hand–end-effector distance from the first fitted sample to the last
+  /// fitted point (positive: moving away from the robot; receding_rule)
+  double receding = 0.0;
+  double start_distance = 0.0;  ///< m, hand to end-effector at the first fitted sample
+  bool receded = false;         ///< the receding rule turned "other object" into "ignore"
+  double final_time = 0.0;      ///< s, fitted t_f
+  int observed = 0;             ///< tracked points used by the decision
+  int predicted = 0;            ///< S-ANN points used by the decision
 };
 
 /// Alg. 2 per frame. update() is real-time safe: no allocation, bounded time.

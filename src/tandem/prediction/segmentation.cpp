@@ -63,6 +63,7 @@ SegmentEvent SubmovementSegmenter::push(long index, const Vec3& x) noexcept {
     first_ = first;
     ev.started = true;
     ev.first_sample = first;
+    ev.detected_sample = j;
   } else if (moving_ && v < p_.stop_speed) {
     moving_ = false;
     ev.stopped = true;

@@ -41,8 +41,11 @@ struct SegmentEvent {
   bool started = false;    ///< a movement was detected at this sample
   bool stopped = false;    ///< the current movement ended at this sample
   long first_sample = -1;  ///< index of the movement's first sample (delay-compensated onset)
-  long last_sample = -1;   ///< on stop: index of the sample the stop belongs to (delayed)
-  double speed = 0.0;      ///< filtered speed (m/s) of sample index − delay; NaN before ready
+  /// On start: index of the sample whose filtered speed first exceeded start_speed (the
+  /// detected onset; equals first_sample unless the onset was backtracked).
+  long detected_sample = -1;
+  long last_sample = -1;  ///< on stop: index of the sample the stop belongs to (delayed)
+  double speed = 0.0;     ///< filtered speed (m/s) of sample index − delay; NaN before ready
 };
 
 /// Streaming segmenter over equally spaced samples with consecutive indices. push() is

@@ -1,7 +1,12 @@
 // End-to-end tests of make-reaching-data, train-predictor and eval-prediction (the real binary).
+#include <algorithm>
+#include <array>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -13,7 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 
 using Result = ::tandem::test::CliResult;
-Result tandem(const std::string& args, const fs::path& cwd) { return ::tandem::test::run_tandem(args, cwd); }
+Result tandem(const std::string& args, const fs::path& cwd) {
+  return ::tandem::test::run_tandem(args, cwd);
+}
 
 class PredictionCli : public ::tandem::test::CliFixture {};
 
@@ -58,6 +65,71 @@ TEST_F(PredictionCli, DataTrainEvalRoundTrip) {
   EXPECT_TRUE(fs::exists(dir_ / folder / "summary.json"));
   EXPECT_TRUE(fs::exists(dir_ / folder / "decisions.csv"));
   EXPECT_TRUE(fs::exists(dir_ / folder / "accuracy_vs_decision_time.svg"));
+
+  // Decision time after the true onset and after the detected onset (speed above the start
+  // threshold): recomputed from the per-decision rows; each detected-onset time is the
+  // observed points' span, (observed − 1) tracker periods, up to stamp jitter.
+  std::ifstream csv(dir_ / folder / "decisions.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> head;
+  {
+    std::stringstream hs(line);
+    for (std::string c; std::getline(hs, c, ',');) head.push_back(c);
+  }
+  auto col = [&](const std::string& n) {
+    const auto it = std::find(head.begin(), head.end(), n);
+    EXPECT_NE(it, head.end()) << n;
+    return static_cast<std::size_t>(it - head.begin());
+  };
+  const std::size_t c_set = col("setting"), c_mv = col("movement"), c_int = col("intention"),
+                    c_dec = col("decision_time"), c_det = col("detected_onset_time"),
+                    c_start = col("t_start"), c_obs = col("observed"),
+                    c_a = col("decision_after_onset"), c_b = col("decision_after_detected_onset");
+  std::map<std::string, std::array<double, 3>> sums;  // after true, after detected, count
+  while (std::getline(csv, line)) {
+    std::vector<std::string> c;
+    std::stringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) c.push_back(x);
+    ASSERT_EQ(c.size(), head.size()) << line;
+    if (std::stoi(c[c_mv]) < 0 || c[c_int] == "none") continue;
+    const double dec = std::stod(c[c_dec]), det = std::stod(c[c_det]),
+                 start = std::stod(c[c_start]);
+    EXPECT_NEAR(std::stod(c[c_a]), dec - start, 1e-6);
+    EXPECT_NEAR(std::stod(c[c_b]), dec - det, 1e-6);
+    EXPECT_NEAR(dec - det, (std::stoi(c[c_obs]) - 1) / 30.0, 0.015) << line;
+    auto& sm = sums[c[c_set]];
+    sm[0] += dec - start;
+    sm[1] += dec - det;
+    sm[2] += 1;
+  }
+  for (const auto& s : ev["settings"]) {
+    const auto& sm = sums[s["setting"].get<std::string>()];
+    ASSERT_EQ(sm[2], s["decided"].get<double>());
+    ASSERT_GT(sm[2], 0);
+    EXPECT_NEAR(s["mean_decision_time_after_onset_s"].get<double>(), sm[0] / sm[2], 1e-6);
+    EXPECT_NEAR(s["mean_decision_time_after_detected_onset_s"].get<double>(), sm[1] / sm[2], 1e-6);
+    EXPECT_NEAR(s["mean_detection_delay_s"].get<double>(), (sm[0] - sm[1]) / sm[2], 1e-6);
+    EXPECT_GT(s["mean_detection_delay_s"].get<double>(), 0.0);  // the threshold lags the onset
+  }
+  r = tandem("eval-prediction data --model model.sann --settings 20+10", dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("t det [s]"), std::string::npos) << r.out;
+  // The receding rule only ever turns "other object" into "ignore": switched off, nothing is
+  // turned, and more (or as many) movements pause the robot.
+  r = tandem(
+      "eval-prediction data --model model.sann --settings 20+10 --receding-rule false --json",
+      dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto off = nlohmann::json::parse(r.out)["settings"][0];
+  const auto& on = ev["settings"][0];
+  EXPECT_EQ(off["receded_to_ignore"].get<long>(), 0);
+  EXPECT_EQ(off["false_alarms"].get<long>(), on["false_alarms"].get<long>() +
+                                                 on["receded_to_ignore"].get<long>() -
+                                                 on["receded_to_ignore_object"].get<long>());
+  EXPECT_EQ(off["misses"], on["misses"]);
+  EXPECT_EQ(off["unsafe_continues"].get<long>() + on["receded_to_ignore_object"].get<long>(),
+            on["unsafe_continues"].get<long>());
 }
 
 TEST_F(PredictionCli, BadInputExitsWithTwo) {

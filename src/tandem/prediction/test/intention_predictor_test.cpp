@@ -83,7 +83,8 @@ TEST(IntentionPredictor, ReachForAnotherObjectIsNotTakenForTheRobot) {
       run(pred, reach(
                     Vec3(1.05, 0.25, 0.05), 2.0, 0.9, [&](double) { return box; }, 0.002));
   ASSERT_EQ(r.decisions.size(), 1u);
-  EXPECT_EQ(r.decisions[0].intention, Intention::other_object) << "rms " << r.decisions[0].rms;
+  EXPECT_EQ(r.decisions[0].intention, Intention::other_object)
+      << "rms " << r.decisions[0].rms << " receding " << r.decisions[0].receding;
   // Retracting away from the robot: large error, ignored.
   IntentionPredictor pred2(no_network(), robot, nullptr);
   const Decisions away = run(pred2, reach(
@@ -91,6 +92,92 @@ TEST(IntentionPredictor, ReachForAnotherObjectIsNotTakenForTheRobot) {
                                         [&](double) { return Vec3(1.5, 0.9, 0.3); }, 0.002));
   ASSERT_EQ(away.decisions.size(), 1u);
   EXPECT_EQ(away.decisions[0].intention, Intention::ignore) << "rms " << away.decisions[0].rms;
+}
+
+TEST(IntentionPredictor, DecisionTimeAfterDetectedAndTrueOnsetDifferByTheDetectionDelay) {
+  // Noise-free minimum-jerk reach over distance L in T from t0: speed
+  // L/T · 30 τ²(1 − τ)². The detected onset is where this crosses start_speed (bisection here,
+  // independent of the filter); the decision comes observed − 1 samples after it, so the two
+  // decision times differ by exactly that detection delay (within one sample of filter bias).
+  EllipsePath robot(EllipsePathParams{});
+  const Vec3 home(1.05, 0.25, 0.05);
+  const double t0 = 2.0, T = 1.1;
+  const Stream s = reach(home, t0, T, [&](double t) { return robot.position(t); });
+  const double L = (robot.position(t0 + T) - home).norm();
+  const double v_start = IntentionParams{}.segmentation.start_speed;
+  double lo = 0.0, hi = 0.5;
+  for (int i = 0; i < 60; ++i) {
+    const double tau = 0.5 * (lo + hi);
+    (L / T * 30 * tau * tau * (1 - tau) * (1 - tau) > v_start ? hi : lo) = tau;
+  }
+  const double t_cross = t0 + lo * T;
+  for (const int obs : {20, 12}) {
+    IntentionParams p = no_network();
+    p.observed_points = obs;
+    IntentionPredictor pred(p, robot, nullptr);
+    const Decisions r = run(pred, s);
+    ASSERT_EQ(r.decisions.size(), 1u);
+    const auto& d = r.decisions[0];
+    const double after_true = d.decision_time - t0;
+    const double after_detected = d.decision_time - d.detected_onset_time;
+    EXPECT_NEAR(after_detected, (obs - 1) * kDt, 1e-9);
+    // The first sample at or after the crossing, give or take one sample of SG bias.
+    EXPECT_NEAR(after_true - after_detected, t_cross - t0, 1.01 * kDt) << obs;
+    EXPECT_GT(after_true - after_detected, 0.05);           // a real delay, not zero
+    EXPECT_DOUBLE_EQ(d.detected_onset_time, d.onset_time);  // no backtracking by default
+  }
+  // With backtracking the fit starts earlier, the detected onset stays where it was.
+  IntentionParams p = no_network();
+  p.segmentation.max_backtrack = 6;
+  IntentionPredictor pred(p, robot, nullptr);
+  const Decisions r = run(pred, s);
+  ASSERT_EQ(r.decisions.size(), 1u);
+  EXPECT_LT(r.decisions[0].onset_time, r.decisions[0].detected_onset_time - 0.5 * kDt);
+  EXPECT_NEAR(r.decisions[0].detected_onset_time - t0, t_cross - t0, 1.01 * kDt);
+}
+
+TEST(IntentionPredictor, RecedingRuleIgnoresMovementsAwayFromTheRobotOnly) {
+  // A fixed end-effector (so the distances are plain geometry) and reaches whose RMS falls in
+  // the "other object" band: one leaving the tool, one passing by, one coming closer without
+  // reaching it, and one receding from the robot that did not start at the tool (an object
+  // farther away than the start: must stay "other object").
+  const Vec3 ee(0.55, 0.0, 0.30);
+  SampledTrajectory robot({0.0, 100.0}, {ee, ee});
+  struct Case {
+    Vec3 from, to;
+    bool away;
+  };
+  const Case cases[] = {{Vec3(0.60, 0.05, 0.25), Vec3(0.95, 0.30, 0.10), true},
+                        {Vec3(0.85, -0.30, 0.30), Vec3(0.85, 0.30, 0.30), false},
+                        {Vec3(1.05, 0.25, 0.05), Vec3(0.80, -0.20, 0.20), false},
+                        {Vec3(0.80, -0.15, 0.25), Vec3(1.15, 0.20, 0.10), false}};
+  for (const auto& c : cases) {
+    const Stream s = reach(c.from, 2.0, 0.9, [&](double) { return c.to; });
+    IntentionParams off = no_network();
+    off.receding_rule = false;
+    IntentionPredictor p_off(off, robot, nullptr), p_on(no_network(), robot, nullptr);
+    const Decisions a = run(p_off, s), b = run(p_on, s);
+    ASSERT_EQ(a.decisions.size(), 1u);
+    ASSERT_EQ(b.decisions.size(), 1u);
+    const auto& d = b.decisions[0];
+    // Independent truth for the receding distance: the observed positions are the
+    // minimum-jerk path, so recompute it at the first and last fitted samples.
+    const double t_last = d.decision_time;
+    const double truth = (minimum_jerk_position(c.from, c.to, 2.0, 2.9, t_last) - ee).norm() -
+                         (minimum_jerk_position(c.from, c.to, 2.0, 2.9, d.onset_time) - ee).norm();
+    EXPECT_NEAR(d.receding, truth, 1e-9);
+    EXPECT_EQ(a.decisions[0].intention, Intention::other_object) << "rms " << d.rms;
+    EXPECT_EQ(d.intention, c.away ? Intention::ignore : Intention::other_object)
+        << "receding " << d.receding;
+    EXPECT_EQ(d.receded, c.away);
+    const IntentionParams def;
+    const double start = (minimum_jerk_position(c.from, c.to, 2.0, 2.9, d.onset_time) - ee).norm();
+    EXPECT_NEAR(d.start_distance, start, 1e-9);
+    EXPECT_EQ(c.away, start < def.receding_start_radius && truth > def.receding_margin);
+    if (&c == &cases[3]) {
+      EXPECT_GT(truth, def.receding_margin);  // receding, but from afar
+    }
+  }
 }
 
 TEST(IntentionPredictor, BadFramesAreSkippedAndCounted) {
