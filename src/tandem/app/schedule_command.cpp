@@ -15,19 +15,14 @@ namespace {
 using namespace tandem::scheduling;
 std::size_t u(int i) { return static_cast<std::size_t>(i); }
 
+}  // namespace
+
 std::vector<ExecutedTask> plan_bars(const Schedule& s) {
   std::vector<ExecutedTask> bars;
   for (const auto& list : s.by_worker)
     for (const auto& e : list) bars.push_back({e.task, e.worker, e.start, e.end});
   return bars;
 }
-
-struct Summary {
-  double cycle = 0, robot_idle = 0, human_idle = 0, replans = 0, dispatches = 0;
-  double dtw_err = 0, nominal_err = 0;
-  long samples = 0;
-};
-}  // namespace
 
 std::string render_gantt_svg(const TaskModel& m, const std::vector<ExecutedTask>& bars,
                              const std::string& title) {
@@ -119,45 +114,31 @@ int run_schedule_command(const ScheduleOptions& o) {
         "{:>10}\n",
         o.simulate_cycles, o.seed, o.seed + o.simulate_cycles - 1, "method", "cycle [s]",
         "robot idle", "human idle", "replans", "dispatches");
-    double static_idle = 0;
-    for (Method me : {Method::static_plan, Method::two_layer, Method::greedy}) {
-      Summary s;
-      for (int c = 0; c < o.simulate_cycles; ++c) {
-        const CycleMetrics r = sim.run_cycle(me, static_cast<std::uint64_t>(o.seed + c));
-        s.cycle += r.cycle_time;
-        s.robot_idle += r.robot_idle;
-        s.human_idle += r.human_idle;
-        s.replans += r.replans;
-        s.dispatches += r.dispatches;
-        s.dtw_err += r.prediction_abs_error_sum;
-        s.nominal_err += r.nominal_abs_error_sum;
-        s.samples += r.prediction_samples;
-        if (c == 0 && me == Method::two_layer)
-          write_text_file(folder / "gantt-two-layer-cycle1.svg",
-                          render_gantt_svg(m, r.executed,
-                                           fmt::format("{}: two-layer, simulated cycle 1, {:.1f} s",
-                                                       m.name, r.cycle_time)));
-      }
-      const double k = o.simulate_cycles;
-      if (me == Method::static_plan) static_idle = s.robot_idle / k;
+    const auto summaries = compare_methods(sim, o.simulate_cycles, static_cast<std::uint64_t>(o.seed));
+    const double static_idle = summaries.front().robot_idle;
+    for (const MethodSummary& s : summaries) {
+      const Method me = s.method;
+      if (me == Method::two_layer && !s.cycles.empty())
+        write_text_file(folder / "gantt-two-layer-cycle1.svg",
+                        render_gantt_svg(m, s.cycles.front().executed,
+                                         fmt::format("{}: two-layer, simulated cycle 1, {:.1f} s", m.name,
+                                                     s.cycles.front().cycle_time)));
       table += fmt::format("  {:<10} {:>10.1f} {:>12.1f} {:>12.1f} {:>8.2f} {:>10.2f}\n",
-                           to_string(me), s.cycle / k, s.robot_idle / k, s.human_idle / k,
-                           s.replans / k, s.dispatches / k);
-      sj[to_string(me)] = {{"cycle_time_s", s.cycle / k},
-                           {"robot_idle_s", s.robot_idle / k},
-                           {"human_idle_s", s.human_idle / k},
-                           {"replans", s.replans / k},
-                           {"dispatches", s.dispatches / k}};
+                           to_string(me), s.cycle_time, s.robot_idle, s.human_idle, s.replans, s.dispatches);
+      sj[to_string(me)] = {{"cycle_time_s", s.cycle_time},
+                           {"robot_idle_s", s.robot_idle},
+                           {"human_idle_s", s.human_idle},
+                           {"replans", s.replans},
+                           {"dispatches", s.dispatches}};
       if (me == Method::two_layer) {
         sj["robot_idle_change_vs_static_percent"] =
-            static_idle > 0 ? 100.0 * (s.robot_idle / k - static_idle) / static_idle : 0.0;
-        sj["oe_dtw_end_error_s"] = s.samples ? s.dtw_err / static_cast<double>(s.samples) : 0.0;
-        sj["nominal_end_error_s"] =
-            s.samples ? s.nominal_err / static_cast<double>(s.samples) : 0.0;
+            static_idle > 0 ? 100.0 * (s.robot_idle - static_idle) / static_idle : 0.0;
+        sj["oe_dtw_end_error_s"] = s.oe_dtw_end_error;
+        sj["nominal_end_error_s"] = s.nominal_end_error;
         table += fmt::format(
             "  (predicted end of human tasks at 20-80 %: OE-DTW mean error {:.2f} s, nominal "
             "durations {:.2f} s)\n",
-            sj["oe_dtw_end_error_s"].get<double>(), sj["nominal_end_error_s"].get<double>());
+            s.oe_dtw_end_error, s.nominal_end_error);
       }
     }
     table += fmt::format("  two-layer robot idle vs static: {:+.1f} %\n",

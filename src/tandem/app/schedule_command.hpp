@@ -19,6 +19,9 @@ struct ScheduleOptions {
   int seed = 1;
 };
 
+/// The layer-1 plan as Gantt bars (one per planned task).
+std::vector<scheduling::ExecutedTask> plan_bars(const scheduling::Schedule& s);
+
 /// Gantt chart of timed task bars per worker (one row per worker), SVG text.
 std::string render_gantt_svg(const scheduling::TaskModel& m,
                              const std::vector<scheduling::ExecutedTask>& bars,

@@ -357,4 +357,36 @@ CycleMetrics LineSimulation::Impl::run(Method method, std::uint64_t seed) {
   return out;
 }
 
+std::vector<MethodSummary> compare_methods(LineSimulation& sim, int cycles, std::uint64_t first_seed,
+                                           const std::function<void(int, int)>& progress) {
+  std::vector<MethodSummary> out;
+  const int total = 3 * cycles;
+  int done = 0;
+  for (Method me : {Method::static_plan, Method::two_layer, Method::greedy}) {
+    MethodSummary s;
+    s.method = me;
+    long samples = 0;
+    for (int c = 0; c < cycles; ++c) {
+      CycleMetrics r = sim.run_cycle(me, first_seed + static_cast<std::uint64_t>(c));
+      s.cycle_time += r.cycle_time;
+      s.robot_idle += r.robot_idle;
+      s.human_idle += r.human_idle;
+      s.replans += r.replans;
+      s.dispatches += r.dispatches;
+      s.incomplete += !r.completed;
+      s.oe_dtw_end_error += r.prediction_abs_error_sum;
+      s.nominal_end_error += r.nominal_abs_error_sum;
+      samples += r.prediction_samples;
+      s.cycles.push_back(std::move(r));
+      if (progress) progress(++done, total);
+    }
+    const double k = cycles > 0 ? cycles : 1;
+    for (double* v : {&s.cycle_time, &s.robot_idle, &s.human_idle, &s.replans, &s.dispatches}) *v /= k;
+    s.oe_dtw_end_error = samples ? s.oe_dtw_end_error / static_cast<double>(samples) : 0.0;
+    s.nominal_end_error = samples ? s.nominal_end_error / static_cast<double>(samples) : 0.0;
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
 }  // namespace tandem::scheduling

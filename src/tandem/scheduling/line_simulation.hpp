@@ -16,6 +16,7 @@
 /// Simulated time only (no clocks); everything is seeded.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -80,6 +81,24 @@ struct CycleMetrics {
   bool completed = false;
   std::vector<ExecutedTask> executed;
 };
+
+class LineSimulation;
+
+/// Per-cycle means of one method over a run of cycles (compare_methods()).
+struct MethodSummary {
+  Method method = Method::static_plan;
+  double cycle_time = 0.0, robot_idle = 0.0, human_idle = 0.0;  ///< s, means per cycle
+  double replans = 0.0, dispatches = 0.0;                        ///< means per cycle
+  int incomplete = 0;                                            ///< cycles that did not complete
+  double oe_dtw_end_error = 0.0;   ///< s, mean over the sampled predictions (two_layer)
+  double nominal_end_error = 0.0;  ///< s, the nominal-duration baseline on the same samples
+  std::vector<CycleMetrics> cycles;  ///< every cycle, in order
+};
+
+/// Runs `cycles` cycles of static_plan, two_layer and greedy (in that order), cycle c with seed
+/// first_seed + c for every method. `progress(done, total)` is called after each cycle run.
+std::vector<MethodSummary> compare_methods(LineSimulation& sim, int cycles, std::uint64_t first_seed,
+                                           const std::function<void(int, int)>& progress = {});
 
 class LineSimulation {
  public:
