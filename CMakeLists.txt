@@ -45,6 +45,52 @@ set(TANDEM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 enable_testing()
 include(GoogleTest)
 
+# Precompiled headers (build speed only, DESIGN's 15-minute budget): the standard, Eigen, yaml-cpp
+# and fmt headers nearly every translation unit parses, compiled once in tandem_core and reused
+# by every library; the same plus GoogleTest once in tandem_core_tests for every test binary.
+# Halves the build on 2 cores. -DTANDEM_PCH=OFF for tools that do not understand GCC's .gch.
+option(TANDEM_PCH "Use precompiled headers" ON)
+set(TANDEM_PCH_HEADERS <algorithm> <array> <cmath> <cstdint> <filesystem> <functional> <limits>
+                       <memory> <optional> <random> <sstream> <string> <string_view> <vector>
+                       <Eigen/Dense> <yaml-cpp/yaml.h> <fmt/format.h>)
+# Unity builds (build speed only): each target's sources compiled 8 to a translation unit, so the
+# Eigen kernels they share are instantiated and optimised once. These files define file-local
+# helpers under the same names as a neighbour's (kInf, u(), min_jerk, ...), so they stay alone.
+option(TANDEM_UNITY "Unity builds (8 sources per translation unit)" ON)
+set(TANDEM_UNITY_SKIP
+    sim/skeleton_camera.cpp motion/quaternion_dmp.cpp motion/taught_path.cpp
+    motion/test/quaternion_dmp_test.cpp motion/test/trajectory_record_test.cpp
+    interaction/test/tool_identification_test.cpp interaction/test/variable_stiffness_test.cpp
+    scheduling/line_simulation.cpp scheduling/milp_scheduler.cpp scheduling/schedule.cpp
+    prediction/test/segmentation_test.cpp safety/qp_solver.cpp safety/test/safety_filter_test.cpp
+    app/schedule_command.cpp app/scheduling_runner.cpp app/guiding_task.cpp motion/test/dmp_test.cpp)
+list(TRANSFORM TANDEM_UNITY_SKIP PREPEND ${PROJECT_SOURCE_DIR}/src/tandem/)
+function(tandem_use_unity target)
+  if(TANDEM_UNITY)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    set_source_files_properties(${TANDEM_UNITY_SKIP} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  endif()
+endfunction()
+
+# tandem_use_pch(<target> lib|test)
+function(tandem_use_pch target kind)
+  if(NOT TANDEM_PCH)
+    return()
+  endif()
+  if(kind STREQUAL "lib")
+    set(owner tandem_core)
+    set(headers ${TANDEM_PCH_HEADERS})
+  else()
+    set(owner tandem_core_tests)
+    set(headers ${TANDEM_PCH_HEADERS} <gtest/gtest.h>)
+  endif()
+  if(target STREQUAL owner)
+    target_precompile_headers(${target} PRIVATE ${headers})
+  else()
+    target_precompile_headers(${target} REUSE_FROM ${owner})
+  endif()
+endfunction()
+
 # tandem_module(<name> DEPS ...) : one library per module from src/tandem/<name>/*.cpp
 # (main.cpp excluded), its tests from test/*_test.cpp.
 function(tandem_module name)
@@ -56,6 +102,8 @@ function(tandem_module name)
   target_include_directories(tandem_${name} PUBLIC ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(tandem_${name} PRIVATE ${TANDEM_WARNINGS})
   target_link_libraries(tandem_${name} PUBLIC ${M_DEPS})
+  tandem_use_pch(tandem_${name} lib)
+  tandem_use_unity(tandem_${name})
   file(GLOB tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/tandem/${name}/test/*_test.cpp)
   if(tests)
     add_executable(tandem_${name}_tests ${tests})
@@ -63,6 +111,8 @@ function(tandem_module name)
     target_compile_definitions(tandem_${name}_tests PRIVATE TANDEM_DATA_DIR="${TANDEM_DATA_DIR}")
     target_link_libraries(tandem_${name}_tests PRIVATE tandem_${name} tandem_test_support
                           ${M_TEST_DEPS} GTest::gtest_main)
+    tandem_use_pch(tandem_${name}_tests test)
+    tandem_use_unity(tandem_${name}_tests)
     gtest_discover_tests(tandem_${name}_tests DISCOVERY_TIMEOUT 60
                          WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
   endif()

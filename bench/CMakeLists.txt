@@ -5,3 +5,5 @@ add_executable(tandem_bench bench_kinematics.cpp bench_cell.cpp bench_walkthroug
 target_compile_options(tandem_bench PRIVATE ${TANDEM_WARNINGS})
 target_link_libraries(tandem_bench PRIVATE tandem_sim tandem_interaction tandem_scheduling tandem_prediction tandem_safety
                       alglib_iface benchmark::benchmark_main)
+tandem_use_pch(tandem_bench lib)
+tandem_use_unity(tandem_bench)

@@ -43,6 +43,7 @@ tandem_module(app
 add_executable(tandem app/main.cpp)
 target_compile_options(tandem PRIVATE ${TANDEM_WARNINGS})
 target_link_libraries(tandem PRIVATE tandem_app)
+tandem_use_pch(tandem lib)
 set_target_properties(tandem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 # The CLI tests run the real binary.
