@@ -13,6 +13,7 @@ controller_rate: 1000
 cell: {seed: 1}
 safety:
   tracking_margin: 0.05   # m on the body radii for the fused skeleton's error
+  single_camera_margin: 0.10   # m, instead while one camera is blind (fused error up to ~12 cm)
   people: 5
   methods: [cbf, ssm, potential_field, none]
   person: {stand_before: 5.1}   # the reach (about 10.6 s) meets the robot's second transfer
@@ -21,4 +22,9 @@ safety:
   # 15 rad/s^2, models/robots/ur5.yaml) is used instead.
   # When the QP is infeasible (the person comes faster than the arm can give way), take the
   # motion that violates the barriers least instead of the thesis's braking fallback.
-  filter: {max_joint_acceleration: 15.0, relaxation_weight: 100}
+  # Rows against the 3 nearest body parts of every link, not only the nearest (eq. 6.8): a hand
+  # that reaches in past the nearer torso has no row until it becomes the nearest, then comes in
+  # at 0.8 m/s from 5 cm (seen in safety-pick-place, seed 1). Inside the margin (a noisy
+  # estimate stepped in) back out at 0.1 m/s instead of only stopping the approach.
+  filter: {max_joint_acceleration: 15.0, relaxation_weight: 100,
+           barriers: {capsules_per_link: 3, barrier: {recovery_speed: 0.1}}}

@@ -112,7 +112,8 @@ nlohmann::json make_reaching_data(const ReachingDataOptions& o) {
     throw ConfigError("make-reaching-data", "people/movements",
                       fmt::format("{}/{}", o.people, o.movements), "at least 1 each");
   fs::create_directories(o.out);
-  const sim::ReachingSceneParams scene;
+  sim::ReachingSceneParams scene;
+  scene.tempo = o.tempo;
   std::string people =
       "person,robot_phase,duration_offset,duration_per_metre,asymmetry,curvature,"
       "correction_probability,grasp_offset,tracker_noise,tremor_amplitude\n";
@@ -151,6 +152,7 @@ nlohmann::json make_reaching_data(const ReachingDataOptions& o) {
                          {"seed", o.seed},
                          {"people", o.people},
                          {"movements_per_person", o.movements},
+                         {"tempo", o.tempo},
                          {"sample_period_s", scene.sample_period},
                          {"robot_path",
                           "ellipse, centre [0.55, 0, 0.30] m, radii 0.12 x 0.18 m, "
@@ -744,6 +746,11 @@ void add_prediction_commands(CLI::App& cli) {
   c.make->add_option("--movements", c.data.movements, "movements per person")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
+  c.make->add_option("--tempo", c.data.tempo,
+                     "duration factor of the whole population (1: the default people; 1.3: 30 % slower,\n"
+                     "e.g. to test a predictor trained on other people)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 2.0));
   c.make->add_flag("--json", c.json_make, "print one JSON object on stdout");
 
   c.train = cli.add_subcommand(

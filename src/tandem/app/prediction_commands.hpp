@@ -24,6 +24,7 @@ struct ReachingDataOptions {
   std::uint64_t seed = 1;
   int people = 10;
   int movements = 60;  ///< per person
+  double tempo = 1.0;  ///< sim::ReachingSceneParams::tempo: > 1 a slower population
 };
 
 /// A loaded dataset: one session (and robot path) per person.

@@ -55,6 +55,9 @@ struct SafetyScenario {
   /// clearance a method keeps is the estimated one; the margin covers that error (as Z_d does
   /// in SSM's S_p).
   double tracking_margin = 0.03;
+  /// m, the margin instead (if larger) while only one camera is alive: the fused error grows (to
+  /// ~12 cm in safety-occlusion against ~3 cm RMS with both), so the barriers start farther out.
+  double single_camera_margin = 0.03;
   /// true: the safety layer sees the true skeleton (no cameras), to separate tracking errors.
   bool perfect_tracking = false;
 
@@ -74,6 +77,7 @@ struct SafetyScenario {
     v("governor_start", governor_start, Range::positive(), "m");
     v("governor_stop", governor_stop, Range::positive(), "m");
     v("tracking_margin", tracking_margin, Range::closed(0.0, 0.3), "m");
+    v("single_camera_margin", single_camera_margin, Range::closed(0.0, 0.3), "m");
     v("perfect_tracking", perfect_tracking);
   }
 };

@@ -59,8 +59,8 @@ ReachingPerson sample_person(const ReachingSceneParams& scene, int id, std::uint
   auto in = [&](double a, double b) { return a + (b - a) * u(rng); };
   ReachingPerson p;
   p.id = id;
-  p.duration_offset = in(0.4, 0.7);
-  p.duration_per_metre = in(0.8, 1.4);
+  p.duration_offset = scene.tempo * in(0.4, 0.7);
+  p.duration_per_metre = scene.tempo * in(0.8, 1.4);
   p.asymmetry = in(-0.25, 0.25);
   p.curvature = in(0.0, 0.10);
   Vec3 dir = Vec3::UnitZ() + 0.6 * unit_random(rng);  // arcs are mostly upwards
@@ -116,7 +116,7 @@ ReachingSession simulate_reaching(const ReachingPerson& person, const ReachingSc
     auto duration_for = [&](const Vec3& to) {
       const double d = (to - at).norm();
       return std::clamp((person.duration_offset + person.duration_per_metre * d) * in(0.9, 1.1),
-                        scene.duration_min, scene.duration_max);
+                        scene.tempo * scene.duration_min, scene.tempo * scene.duration_max);
     };
     Vec3 to = next == ReachTarget::home     ? person.home
               : next == ReachTarget::object ? person.objects[static_cast<std::size_t>(obj)]

@@ -53,6 +53,9 @@ struct ReachingSceneParams {
   double initial_rest = 1.0;                ///< s at home before the first movement
   double dwell_min = 0.4, dwell_max = 1.5;  ///< s spent at a target
   double duration_min = 0.5, duration_max = 1.5;  ///< s, clamp of the movement duration
+  /// Population tempo: every person's duration law and the clamp above are multiplied by it
+  /// (> 1: a slower population than the default, e.g. to test a predictor trained on others).
+  double tempo = 1.0;
   double sample_period = 1.0 / 30.0;              ///< s, tracker period
   double noise_min = 0.002, noise_max = 0.008;    ///< m, per-axis tracker noise range (per person)
   double stamp_jitter = 0.002;                    ///< s, std of the stamp jitter

@@ -56,6 +56,24 @@ TEST(SafetyRunner, TrackedPersonReportsTheFusedError) {
   EXPECT_TRUE(std::filesystem::exists(r.folder / "tracking.svg"));
 }
 
+// Acceptance (issue 6) with the cameras and the fusion in the loop, on the person whose hand came
+// to 87.6 mm with one barrier row per link (seed 1): rows against the 3 nearest body parts and
+// the recovery speed keep D_s - 1 cm through the reach.
+TEST(SafetyRunner, TrackedPersonKeepsTheDistanceThroughTheReach) {
+  Scenario s = scenario("safety-pick-place.yaml");
+  s.safety.people = 1;
+  s.safety.methods = {"cbf"};
+  s.duration = 12.5;  // up to the end of the reach
+  RunOptions o;
+  o.runs_root = temp_runs("tracked-reach");
+  o.progress = false;
+  const RunResult r = run_safety(s, o);
+  const double ds = s.safety.filter.barriers.barrier.safety_distance;
+  EXPECT_GE(r.metric("cbf_min_clearance_mm"), 1e3 * ds - 10.0);
+  EXPECT_GT(r.metric("cbf_deviation_max_mm"), 20.0);  // it gave way, it did not just stop
+  EXPECT_TRUE(r.passed()) << (r.failed_checks.empty() ? "" : r.failed_checks.front());
+}
+
 // Acceptance (issue 6): both cameras lost, the person is unknown and the robot stops.
 TEST(SafetyRunner, BothCamerasLostStopsTheRobot) {
   Scenario s = scenario("safety-cameras-lost.yaml");

@@ -112,5 +112,23 @@ TEST(ReachingHuman, SameSeedSameSessionOtherSeedOtherPerson) {
   }
 }
 
+// A slower population (tempo 1.3): the same people, every duration law 1.3 times as long.
+TEST(ReachingHuman, TempoScalesThePopulationsDurations) {
+  ReachingSceneParams slow;
+  slow.tempo = 1.3;
+  const ReachingSceneParams normal;
+  const ReachingPerson a = sample_person(normal, 2, 5), b = sample_person(slow, 2, 5);
+  EXPECT_NEAR(b.duration_offset, 1.3 * a.duration_offset, 1e-12);
+  EXPECT_NEAR(b.duration_per_metre, 1.3 * a.duration_per_metre, 1e-12);
+  const auto sa = simulate_reaching(a, normal, ee, 20, 4), sb = simulate_reaching(b, slow, ee, 20, 4);
+  ASSERT_EQ(sa.movements.size(), sb.movements.size());
+  double da = 0.0, db = 0.0;
+  for (std::size_t i = 0; i < sa.movements.size(); ++i) {
+    da += sa.movements[i].t_end - sa.movements[i].t_start;
+    db += sb.movements[i].t_end - sb.movements[i].t_start;
+  }
+  EXPECT_NEAR(db / da, 1.3, 0.05);
+}
+
 }  // namespace
 }  // namespace tandem::sim
