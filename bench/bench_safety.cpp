@@ -105,7 +105,9 @@ void BM_SafetyCycle(benchmark::State& st) {
   const auto human = model::load_human(model::find_human_file("default"));
   model::Kinematics kin(robot);
   const Recording rec = record(robot, human, kin, 8000);
-  SafetyFilter f(SafetyFilterParams{}, kin);
+  SafetyFilterParams p;
+  p.barriers.capsules_per_link = static_cast<int>(st.range(0));  // thesis 1; the scenarios 3
+  SafetyFilter f(p, kin);
   SafetyFilterOutput out;
   std::vector<double> us;
   us.reserve(1 << 22);
@@ -133,7 +135,7 @@ void BM_SafetyCycle(benchmark::State& st) {
   st.counters["constrained_share"] = static_cast<double>(constrained) / std::max(1L, cycles);
   st.counters["fallback_share"] = static_cast<double>(fallback) / std::max(1L, cycles);
 }
-BENCHMARK(BM_SafetyCycle);
+BENCHMARK(BM_SafetyCycle)->ArgName("rows_per_link")->Arg(1)->Arg(3);
 
 // The two baselines on the same recording, for the comparison table.
 void BM_PotentialFieldCycle(benchmark::State& st) {

@@ -19,7 +19,8 @@ safety:
   # motion that violates the barriers least instead of the thesis's braking fallback.
   # Rows against the 3 nearest body parts of every link, not only the nearest (eq. 6.8): a hand
   # that reaches in past the nearer torso has no row until it becomes the nearest, then comes in
-  # at 0.8 m/s from 5 cm (seen in safety-pick-place, seed 1). Inside the margin (a noisy
-  # estimate stepped in) back out at 0.1 m/s instead of only stopping the approach.
+  # at 0.8 m/s from 5 cm (seen in safety-pick-place, seed 1). No recovery speed here (the
+  # tracked scenarios back out of the margin at 0.1 m/s, against estimates that step in): with
+  # a true skeleton h only grazes min_h, and backing out from there made one run infeasible.
   filter: {max_joint_acceleration: 15.0, relaxation_weight: 100,
-           barriers: {capsules_per_link: 3, barrier: {recovery_speed: 0.1}}}
+           barriers: {capsules_per_link: 3}}
