@@ -90,7 +90,7 @@ class SafetyRun final : public sim::CellController {
         person_(person_params(s, seed)),
         path_(s.safety.path),
         pd_(s.safety.pd),
-        filter_(filter_params(s.safety.filter, method, kin.dof()), kin),
+        filter_(filter_params(s.safety.filter, method), kin),
         truth_body_(kin),
         ssm_body_(kin),
         ssm_(s.safety.ssm),
@@ -277,10 +277,10 @@ class SafetyRun final : public sim::CellController {
     p.seed = seed;
     return p;
   }
-  static safety::SafetyFilterParams filter_params(safety::SafetyFilterParams p, Method m, int dof) {
+  static safety::SafetyFilterParams filter_params(safety::SafetyFilterParams p, Method m) {
     // The baselines use the same QP without barrier rows: the same bounds and the same mapping
     // of the nominal acceleration to the joints, so only the safety behaviour differs.
-    if (m != Method::cbf) p.barriers.first_link = dof;
+    if (m != Method::cbf) p.barriers.rows = false;
     return p;
   }
   static sim::SkeletonCameraParams camera_params(const Scenario& s, int seed, int c) {

@@ -121,7 +121,7 @@ Status BarrierSet::update(const RobotBody& robot, const model::HumanBody& human)
       }
     }
     min_clearance_ = std::min(min_clearance_, clearance_[uk]);
-    if (rc.link < p_.first_link) continue;
+    if (!p_.rows || rc.link < p_.first_link) continue;
     // The k nearest human capsules by the chosen measure (k is small: repeated arg-min).
     for (int sel = 0; sel < p_.capsules_per_link; ++sel) {
       int best = -1;

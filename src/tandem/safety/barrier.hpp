@@ -127,6 +127,9 @@ struct BarrierSetParams {
   /// Robot capsules on links before this one get no row (the thesis skips the first link,
   /// whose base cannot move away, sec. 6.4.5: use 1).
   int first_link = 0;
+  /// false: distances and clearances only, no barrier row (the QP keeps its bounds and task:
+  /// the baselines' joint mapping of the nominal motion).
+  bool rows = true;
 
   template <class V>
   void visit(V& v) {
@@ -135,6 +138,7 @@ struct BarrierSetParams {
     v("capsules_per_link", capsules_per_link, Range::closed(1, model::kBodyParts));
     v("upper_body_only", upper_body_only);
     v("first_link", first_link, Range::closed(0, kMaxJoints - 1));
+    v("rows", rows);
   }
 };
 

@@ -366,6 +366,15 @@ TEST_F(BarrierSetTest, SelectionOptionsAndBadHumans) {
   EXPECT_LE(set.row(0).clearance, set.row(1).clearance);
   EXPECT_LE(set.row(1).clearance, set.row(2).clearance);
 
+  // rows = false (the baselines): the same clearances, no row.
+  BarrierSetParams off = p;
+  off.rows = false;
+  BarrierSet distances_only(off, body_.size(), 6);
+  ASSERT_EQ(distances_only.update(body_, h), Status::ok);
+  EXPECT_EQ(distances_only.rows(), 0);
+  EXPECT_EQ(distances_only.min_clearance(), set.min_clearance());
+  EXPECT_TRUE(std::isfinite(distances_only.min_clearance()));
+
   model::HumanBody none = h;
   for (auto& c : none.parts) c.usable = false;
   EXPECT_EQ(set.update(body_, none), Status::invalid_input);
