@@ -65,6 +65,11 @@ set(TANDEM_UNITY_SKIP
     prediction/test/segmentation_test.cpp safety/qp_solver.cpp safety/test/safety_filter_test.cpp
     app/schedule_command.cpp app/scheduling_runner.cpp app/guiding_task.cpp motion/test/dmp_test.cpp)
 list(TRANSFORM TANDEM_UNITY_SKIP PREPEND ${PROJECT_SOURCE_DIR}/src/tandem/)
+foreach(f ${TANDEM_UNITY_SKIP})
+  if(NOT EXISTS ${f})
+    message(FATAL_ERROR "TANDEM_UNITY_SKIP lists ${f}, which does not exist (renamed? update the list)")
+  endif()
+endforeach()
 function(tandem_use_unity target)
   if(TANDEM_UNITY)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)

@@ -100,13 +100,13 @@ double percentile(std::vector<double> v, double p) {
   return v[std::min(i, v.size() - 1)];
 }
 
-void BM_SafetyCycle(benchmark::State& st) {
+void safety_cycle(benchmark::State& st, int rows_per_link) {
   const auto robot = model::load_robot(model::find_robot_file("ur5"));
   const auto human = model::load_human(model::find_human_file("default"));
   model::Kinematics kin(robot);
   const Recording rec = record(robot, human, kin, 8000);
   SafetyFilterParams p;
-  p.barriers.capsules_per_link = static_cast<int>(st.range(0));  // thesis 1; the scenarios 3
+  p.barriers.capsules_per_link = rows_per_link;
   SafetyFilter f(p, kin);
   SafetyFilterOutput out;
   std::vector<double> us;
@@ -135,7 +135,12 @@ void BM_SafetyCycle(benchmark::State& st) {
   st.counters["constrained_share"] = static_cast<double>(constrained) / std::max(1L, cycles);
   st.counters["fallback_share"] = static_cast<double>(fallback) / std::max(1L, cycles);
 }
-BENCHMARK(BM_SafetyCycle)->ArgName("rows_per_link")->Arg(1)->Arg(3);
+// One barrier row per robot capsule (eq. 6.8, the thesis).
+void BM_SafetyCycle(benchmark::State& st) { safety_cycle(st, 1); }
+BENCHMARK(BM_SafetyCycle);
+// Rows against the 3 nearest body parts, the row count of the safety scenarios.
+void BM_SafetyCycleThreeRows(benchmark::State& st) { safety_cycle(st, 3); }
+BENCHMARK(BM_SafetyCycleThreeRows);
 
 // The two baselines on the same recording, for the comparison table.
 void BM_PotentialFieldCycle(benchmark::State& st) {

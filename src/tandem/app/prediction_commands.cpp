@@ -111,6 +111,8 @@ nlohmann::json make_reaching_data(const ReachingDataOptions& o) {
   if (o.people < 1 || o.movements < 1)
     throw ConfigError("make-reaching-data", "people/movements",
                       fmt::format("{}/{}", o.people, o.movements), "at least 1 each");
+  if (!(o.tempo >= 0.5 && o.tempo <= 2.0))
+    throw ConfigError("make-reaching-data", "tempo", fmt::format("{}", o.tempo), "in [0.5, 2]");
   fs::create_directories(o.out);
   sim::ReachingSceneParams scene;
   scene.tempo = o.tempo;

@@ -141,8 +141,11 @@ class SafetyRun final : public sim::CellController {
       }
       track_error(t, truth_frame);
     }
-    const int alive = s_.perfect_tracking ? 2 : static_cast<int>(std::count(fused_.camera_alive.begin(), fused_.camera_alive.begin() + 2, true));
-    const model::HumanModel& seen_model = alive >= 2 ? seen_model_ : seen_model_one_camera_;
+    // The larger margin while fewer cameras than configured are alive (from the fusion's camera
+    // timeout on, until the next usable frame of the blind one).
+    const int cameras = s_.fusion.cameras;
+    const int alive = s_.perfect_tracking ? cameras : static_cast<int>(std::count(fused_.camera_alive.begin(), fused_.camera_alive.begin() + cameras, true));
+    const model::HumanModel& seen_model = alive >= cameras ? seen_model_ : seen_model_one_camera_;
     const bool known = usable(tracking) && usable_body(model::build_human_body(seen_model, seen, &motion, seen_body_));
     // SSM has its own allowance for the tracking error (Z_d): it sees the body's true radii.
     if (method_ == Method::ssm) model::build_human_body(human_model_, seen, &motion, ssm_seen_body_);
@@ -527,14 +530,13 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
     }
 
   // Checks (scenario.checks bounds the ones a person sets; these are the issue's).
-  if (cbf && cbf->feasible_runs > 0 && cbf->min_clearance_feasible < ds - 0.01)
-    r.failed_checks.push_back(fmt::format("cbf: clearance {:.1f} mm < D_s - 10 mm in a feasible run", 1e3 * cbf->min_clearance_feasible));
-  // With tracked people the QP goes infeasible in every run for moments (a hand by the links near the
-  // base, which can barely give way, or an estimate that jumps), so "every feasible run" would check
-  // nothing: then every run, infeasible moments included, must keep D_s - 10 mm.
-  if (cbf && cbf->feasible_runs == 0 && cbf->min_clearance < ds - 0.01)
-    r.failed_checks.push_back(fmt::format("cbf: the QP went infeasible in all {} runs and the clearance fell to {:.1f} mm < D_s - 10 mm",
-                                          cbf->runs, 1e3 * cbf->min_clearance));
+  // The issue asks for D_s - 1 cm in every run where a feasible motion exists. With tracked
+  // people the QP goes infeasible for moments in every run (a hand by the links near the base,
+  // which can barely give way, or an estimate that steps), so that would check nothing: every
+  // run, infeasible moments included, must keep D_s - 1 cm (the stronger check).
+  if (cbf && cbf->min_clearance < ds - 0.01)
+    r.failed_checks.push_back(fmt::format("cbf: clearance {:.1f} mm < D_s - 10 mm ({} of {} runs without infeasible cycles)",
+                                          1e3 * cbf->min_clearance, cbf->feasible_runs, cbf->runs));
   if (cbf && ssm && !(cbf->cycles > ssm->cycles))
     r.failed_checks.push_back(fmt::format("cbf completes {:.2f} cycles, not more than ssm's {:.2f}", cbf->cycles, ssm->cycles));
   if (both_lost)

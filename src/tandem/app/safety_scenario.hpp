@@ -55,8 +55,9 @@ struct SafetyScenario {
   /// clearance a method keeps is the estimated one; the margin covers that error (as Z_d does
   /// in SSM's S_p).
   double tracking_margin = 0.03;
-  /// m, the margin instead (if larger) while only one camera is alive: the fused error grows (to
-  /// ~12 cm in safety-occlusion against ~3 cm RMS with both), so the barriers start farther out.
+  /// m, the margin instead (if larger) while a camera is lost (fewer alive than fusion.cameras):
+  /// the fused error grows (up to 12 cm in safety-occlusion while the primary camera is blind),
+  /// so the barriers start farther out. It steps in after the fusion's camera timeout.
   double single_camera_margin = 0.03;
   /// true: the safety layer sees the true skeleton (no cameras), to separate tracking errors.
   bool perfect_tracking = false;

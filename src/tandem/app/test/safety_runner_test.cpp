@@ -74,6 +74,27 @@ TEST(SafetyRunner, TrackedPersonKeepsTheDistanceThroughTheReach) {
   EXPECT_TRUE(r.passed()) << (r.failed_checks.empty() ? "" : r.failed_checks.front());
 }
 
+// Acceptance (issue 6): one camera occluded for 2 s. The fused error while it is blind is
+// reported, and the larger single-camera margin keeps D_s - 1 cm through it; with the two-camera
+// margin throughout, the same people come closer.
+TEST(SafetyRunner, OneCameraOccludedKeepsTheDistanceWithTheLargerMargin) {
+  Scenario s = scenario("safety-occlusion.yaml");
+  s.safety.methods = {"cbf"};
+  s.duration = 12.5;  // the occlusion is 9.5-11.5 s
+  RunOptions o;
+  o.runs_root = temp_runs("occlusion");
+  o.progress = false;
+  const RunResult with = run_safety(s, o);
+  const double ds = s.safety.filter.barriers.barrier.safety_distance;
+  EXPECT_GT(with.metric("occluded_error_max_mm"), 1.0);
+  EXPECT_LT(with.metric("occluded_error_max_mm"), 300.0);
+  EXPECT_GE(with.metric("cbf_min_clearance_mm"), 1e3 * ds - 10.0);
+  EXPECT_TRUE(with.passed()) << (with.failed_checks.empty() ? "" : with.failed_checks.front());
+  s.safety.single_camera_margin = s.safety.tracking_margin;
+  const RunResult without = run_safety(s, o);
+  EXPECT_LT(without.metric("cbf_min_clearance_mm"), with.metric("cbf_min_clearance_mm") - 5.0);
+}
+
 // Acceptance (issue 6): both cameras lost, the person is unknown and the robot stops.
 TEST(SafetyRunner, BothCamerasLostStopsTheRobot) {
   Scenario s = scenario("safety-cameras-lost.yaml");
