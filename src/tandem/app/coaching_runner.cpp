@@ -157,7 +157,7 @@ class CoachingProgram : public sim::CellController {
         history_(static_cast<std::size_t>(std::lround(s.coaching.join_period / period)) + 2) {
     const auto n = static_cast<std::size_t>(s.duration / period) + 16;
     for (auto* v : {&run_.t, &run_.phase, &run_.force_x, &run_.force_y, &run_.force_z, &run_.stiffness_x,
-                    &run_.stiffness_z, &run_.damping_x, &run_.braking, &run_.tank, &run_.speed})
+                    &run_.stiffness_z, &run_.damping_x, &run_.braking, &run_.tank, &run_.speed, &run_.tank_stored, &run_.tank_drawn})
       v->reserve(n);
     for (auto* v : {&run_.reference, &run_.setpoint, &run_.tcp, &run_.intent}) v->reserve(n);
     record_every_ = std::max(1L, std::lround(1.0 / (s.coaching.record_rate * period)));
@@ -254,6 +254,8 @@ class CoachingProgram : public sim::CellController {
     run_.damping_x.push_back(co.damping[0]);
     run_.braking.push_back(co.braking ? 1.0 : 0.0);
     run_.tank.push_back(co.tank.tank_energy);
+    run_.tank_stored.push_back(co.tank.stored);
+    run_.tank_drawn.push_back(co.tank.drawn);
     run_.speed.push_back(co.admittance.velocity.head<3>().norm());
     run_.reference.push_back(ref.pose.position);
     run_.setpoint.push_back(co.admittance.setpoint.position);

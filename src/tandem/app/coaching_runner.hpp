@@ -44,6 +44,7 @@ struct CoachingRun {
   // 1 kHz traces
   std::vector<double> t, phase, force_x, force_y, force_z, stiffness_x, stiffness_z, damping_x, braking,
       tank, speed;
+  std::vector<double> tank_stored, tank_drawn;  ///< J stored into / drawn from the tank each period
   std::vector<Vec3> reference, setpoint, tcp, intent;
   // paths (world positions)
   std::vector<Vec3> nominal;            ///< the DMP rollout of the taught path

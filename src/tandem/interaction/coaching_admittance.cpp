@@ -90,7 +90,7 @@ Status CoachingAdmittance::update(const CoachingAdmittanceInput& in,
     release_pose_ = out.admittance.setpoint;
     release_velocity_ = out.admittance.velocity;
   }
-  if (out.events.grasped || out.events.released) stiffness_.current(out.tank);
+  if (out.events.grasped || out.events.released) stiffness_.report_now(out.tank);
   out.phase = machine_.phase();
   out.damping = damping;
   out.braking = braking_;

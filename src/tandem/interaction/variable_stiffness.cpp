@@ -67,6 +67,11 @@ void VariableStiffness::current(StiffnessOutput& out) const noexcept {
   out.intervals = intervals_;
 }
 
+void VariableStiffness::report_now(StiffnessOutput& out) noexcept {
+  pending_ = 0.0;
+  current(out);
+}
+
 Status VariableStiffness::update(const Vec6& error, double dissipated_power, double dt,
                                  StiffnessOutput& out) noexcept {
   stored_ = pending_;  // energy soften() stored since the last update counts in this period

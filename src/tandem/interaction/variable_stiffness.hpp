@@ -92,6 +92,10 @@ class VariableStiffness {
   double rate_bound(double available) const noexcept;
   /// The current state without a new period (stored/drawn: those of the last period).
   void current(StiffnessOutput& out) const noexcept;
+  /// current(), for a caller that reports the state again within the period, after soften():
+  /// the energy soften() stored is reported now (in `stored` and the tank level alike) and not
+  /// again by the next update(), so that each period's books close (T − T_prev = stored − drawn).
+  void report_now(StiffnessOutput& out) noexcept;
 
  private:
   VariableStiffnessParams p_;

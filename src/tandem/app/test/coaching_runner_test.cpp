@@ -23,8 +23,20 @@ TEST(CoachingRunner, SingleCorrectionIsDetectedRejoinedAndKeptInPlace) {
   EXPECT_EQ(run.metric("grasps_detected"), 1);
   EXPECT_EQ(run.metric("releases_detected"), 1);
   EXPECT_EQ(run.metric("rejoins"), 1);
-  // Tank: every period, from the trace itself.
-  for (std::size_t i = 0; i < run.tank.size(); ++i) ASSERT_GE(run.tank[i], run.tank_floor) << "t = " << run.t[i];
+  // Tank, every period from the traces: never below δ, every joule accounted for (T changes by
+  // exactly what was stored minus what was drawn), and the stiffness rise after the release paid
+  // from it (the drawn energy is not zero).
+  double drawn = 0.0;
+  for (std::size_t i = 0; i < run.tank.size(); ++i) {
+    ASSERT_GE(run.tank[i], run.tank_floor) << "t = " << run.t[i];
+    ASSERT_GE(run.tank_stored[i], 0.0) << "t = " << run.t[i];
+    ASSERT_GE(run.tank_drawn[i], 0.0) << "t = " << run.t[i];
+    if (i > 0) {
+      ASSERT_NEAR(run.tank[i], run.tank[i - 1] + run.tank_stored[i] - run.tank_drawn[i], 1e-9) << "t = " << run.t[i];
+    }
+    drawn += run.tank_drawn[i];
+  }
+  EXPECT_GT(drawn, 0.0);
   // Stiffness: compliant while correcting, nominal again at the end.
   const auto& k = s.coaching.controller.coaching.stiffness;
   bool saw_compliant = false;

@@ -52,6 +52,18 @@ TEST(VariableStiffness, SoftenDropsToCompliantAndStoresTheReleasedSpringEnergy) 
   StiffnessOutput out;
   ASSERT_EQ(vs.update(e, 0.0, 0.001, out), Status::ok);
   EXPECT_NEAR(out.stored, 0.365, 1e-12);  // reported in the period of the grasp
+  // Softened after a period's update and reported again at once (report_now): counted there,
+  // not a second time by the next update.
+  vs.begin_stiffening();
+  for (int k = 0; k < 2000; ++k) vs.update(e, 0.0, 0.001, out);
+  ASSERT_EQ(out.stiffness, p.nominal);
+  const double before = out.tank_energy;
+  ASSERT_EQ(vs.soften(e), Status::ok);
+  vs.report_now(out);
+  EXPECT_NEAR(out.stored, 0.365, 1e-12);
+  EXPECT_NEAR(out.tank_energy - before, 0.365, 1e-12);
+  ASSERT_EQ(vs.update(e, 0.0, 0.001, out), Status::ok);
+  EXPECT_EQ(out.stored, 0.0);
   EXPECT_FALSE(out.stiffening);
   EXPECT_EQ(out.stiffness, p.compliant);  // stays compliant until begin_stiffening()
 }
