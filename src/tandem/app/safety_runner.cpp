@@ -336,7 +336,7 @@ class SafetyRun final : public sim::CellController {
   const model::Kinematics& kin_;
   const model::HumanModel& human_model_;
   const model::HumanModel& seen_model_;
-  const model::HumanModel& seen_model_one_camera_;  // margin while only one camera is alive
+  const model::HumanModel& seen_model_one_camera_;  // margin while a configured camera is lost
   sim::HumanMotion person_;
   PickPlacePath path_;
   safety::CartesianPd pd_;
