@@ -113,9 +113,13 @@ nlohmann::json make_reaching_data(const ReachingDataOptions& o) {
                       fmt::format("{}/{}", o.people, o.movements), "at least 1 each");
   if (!(o.tempo >= 0.5 && o.tempo <= 2.0))
     throw ConfigError("make-reaching-data", "tempo", fmt::format("{}", o.tempo), "in [0.5, 2]");
+  if (!(o.curvature >= 0.0 && o.curvature <= 3.0))
+    throw ConfigError("make-reaching-data", "curvature", fmt::format("{}", o.curvature),
+                      "in [0, 3]");
   fs::create_directories(o.out);
   sim::ReachingSceneParams scene;
   scene.tempo = o.tempo;
+  scene.curvature_scale = o.curvature;
   std::string people =
       "person,robot_phase,duration_offset,duration_per_metre,asymmetry,curvature,"
       "correction_probability,grasp_offset,tracker_noise,tremor_amplitude\n";
@@ -155,6 +159,7 @@ nlohmann::json make_reaching_data(const ReachingDataOptions& o) {
                          {"people", o.people},
                          {"movements_per_person", o.movements},
                          {"tempo", o.tempo},
+                         {"curvature", o.curvature},
                          {"sample_period_s", scene.sample_period},
                          {"robot_path",
                           "ellipse, centre [0.55, 0, 0.30] m, radii 0.12 x 0.18 m, "
@@ -255,8 +260,10 @@ ReachingDataset load_reaching_data(const fs::path& dir) {
 namespace {
 
 /// Contiguous runs of valid tracker positions around each movement (dropouts, NaN and
-/// out-of-order frames split a run), for the S-ANN windows.
-std::vector<std::vector<Vec3>> movement_tracks(const ReachingDataset& d, double period) {
+/// out-of-order frames split a run), for the S-ANN windows; `movement_of`, if given, receives
+/// the movement index of each run.
+std::vector<std::vector<Vec3>> movement_tracks(const ReachingDataset& d, double period,
+                                               std::vector<int>* movement_of = nullptr) {
   std::vector<std::vector<Vec3>> tracks;
   for (const auto& s : d.sessions) {
     std::size_t k = 0;
@@ -270,6 +277,7 @@ std::vector<std::vector<Vec3>> movement_tracks(const ReachingDataset& d, double 
                         f.stamp < last + 1.5 * period;
         if (!ok && !cur.empty()) {
           if (f.valid && f.measured.allFinite() && f.stamp > last) {
+            if (movement_of) movement_of->push_back(m.index);
             tracks.push_back(std::move(cur));  // a gap: start a new run here
             cur.clear();
           } else {
@@ -281,7 +289,10 @@ std::vector<std::vector<Vec3>> movement_tracks(const ReachingDataset& d, double 
           last = f.stamp;
         }
       }
-      if (!cur.empty()) tracks.push_back(std::move(cur));
+      if (!cur.empty()) {
+        if (movement_of) movement_of->push_back(m.index);
+        tracks.push_back(std::move(cur));
+      }
     }
   }
   return tracks;
@@ -546,46 +557,67 @@ std::vector<PlotSpec> fit_plots(const FitPlot& fp, const std::string& what) {
   return out;
 }
 
-/// Prediction error of the S-ANN alone over every tracked movement, offline vs adapted.
+/// Prediction error of the S-ANN alone over every tracked movement, offline vs adapted by
+/// RLS-PAA (one person at a time: the adaptation carries over their movements; with
+/// between_movements a track's steps are applied after it), over all movements and over the
+/// later half of each person's movements, once the adaptation has seen the first half.
 nlohmann::json sann_error(const ReachingDataset& d, const prediction::SannModel& model,
                           const prediction::RlsPaaParams& rls) {
-  double se[2] = {0, 0};
-  long cnt[2] = {0, 0};
+  double se[2][2] = {{0, 0}, {0, 0}};  // [offline, adapted][all, later half]
+  long cnt[2][2] = {{0, 0}, {0, 0}};
   for (int mode = 0; mode < 2; ++mode) {
     prediction::RlsPaaParams rp = rls;
     rp.enabled = mode == 1;
     for (std::size_t i = 0; i < d.sessions.size(); ++i) {
       ReachingDataset one;
       one.sessions = {d.sessions[i]};
-      const auto tracks = movement_tracks(one, model.sample_period);
-      prediction::SemiAdaptiveNet net(model, rp);  // one person: adaptation carries over
+      std::vector<int> movement_of;
+      const auto tracks = movement_tracks(one, model.sample_period, &movement_of);
+      const int half = static_cast<int>(d.sessions[i].movements.size()) / 2;
+      prediction::SemiAdaptiveNet net(model, rp);
       const int N = net.past_points(), M = net.future_points();
       std::vector<Vec3> fut(static_cast<std::size_t>(M));
-      for (const auto& tr : tracks) {
+      for (std::size_t t = 0; t < tracks.size(); ++t) {
+        const auto& tr = tracks[t];
+        const int n = static_cast<int>(tr.size());
+        const bool later = movement_of[t] >= half;
         std::vector<VecX> phi(tr.size(), VecX::Zero(net.feature_size()));
-        for (int k = N - 1; k < static_cast<int>(tr.size()); ++k) {
+        auto adapt = [&](int j) {  // the prediction made at j, complete at j + M
+          net.adapt(phi[static_cast<std::size_t>(j)], tr[static_cast<std::size_t>(j)],
+                    &tr[static_cast<std::size_t>(j + 1)]);
+        };
+        for (int k = N - 1; k < n; ++k) {
           net.features(&tr[static_cast<std::size_t>(k - N + 1)], phi[static_cast<std::size_t>(k)]);
-          const int j = k - M;
-          if (j >= N - 1)
-            net.adapt(phi[static_cast<std::size_t>(j)], tr[static_cast<std::size_t>(j)],
-                      &tr[static_cast<std::size_t>(j + 1)]);
-          if (k + M < static_cast<int>(tr.size())) {
-            net.predict(phi[static_cast<std::size_t>(k)], tr[static_cast<std::size_t>(k)],
-                        fut.data());
-            for (int q = 0; q < M; ++q) {
-              se[mode] +=
-                  (fut[static_cast<std::size_t>(q)] - tr[static_cast<std::size_t>(k + 1 + q)])
-                      .squaredNorm();
-              ++cnt[mode];
+          if (!rp.between_movements && k - M >= N - 1) adapt(k - M);
+          if (k + M >= n) continue;
+          net.predict(phi[static_cast<std::size_t>(k)], tr[static_cast<std::size_t>(k)],
+                      fut.data());
+          for (int q = 0; q < M; ++q) {
+            const double e =
+                (fut[static_cast<std::size_t>(q)] - tr[static_cast<std::size_t>(k + 1 + q)])
+                    .squaredNorm();
+            se[mode][0] += e;
+            ++cnt[mode][0];
+            if (later) {
+              se[mode][1] += e;
+              ++cnt[mode][1];
             }
           }
         }
+        if (rp.between_movements)
+          for (int j = N - 1; j + M < n; ++j) adapt(j);
       }
     }
   }
-  return {{"offline_rmse_m", cnt[0] ? std::sqrt(se[0] / cnt[0]) : std::nan("")},
-          {"adapted_rmse_m", cnt[1] ? std::sqrt(se[1] / cnt[1]) : std::nan("")},
-          {"points", cnt[0]}};
+  auto rmse = [&](int mode, int part) {
+    return cnt[mode][part] ? std::sqrt(se[mode][part] / cnt[mode][part]) : std::nan("");
+  };
+  return {{"offline_rmse_m", rmse(0, 0)},
+          {"adapted_rmse_m", rmse(1, 0)},
+          {"offline_later_half_rmse_m", rmse(0, 1)},
+          {"adapted_later_half_rmse_m", rmse(1, 1)},
+          {"adaptation_timing", rls.between_movements ? "between movements" : "during movements"},
+          {"points", cnt[0][0]}};
 }
 
 }  // namespace
@@ -702,6 +734,7 @@ struct Cli {
   double lambda2 = prediction::RlsPaaParams{}.lambda2;
   double gain = prediction::RlsPaaParams{}.initial_gain;
   bool no_adapt = false;
+  bool adapt_during = false;
 };
 Cli& cli_state() {
   static Cli c;
@@ -722,10 +755,15 @@ void print_eval_table(const nlohmann::json& s) {
         m["unsafe_continues"].get<long>(), m["mean_decision_time_after_onset_s"].get<double>(),
         m["mean_decision_time_after_detected_onset_s"].get<double>(),
         m["mean_rms_robot_m"].get<double>());
-  if (s.contains("sann_prediction_error"))
-    std::cout << fmt::format("S-ANN prediction RMSE: offline {:.4f} m, adapted {:.4f} m\n",
-                             s["sann_prediction_error"]["offline_rmse_m"].get<double>(),
-                             s["sann_prediction_error"]["adapted_rmse_m"].get<double>());
+  if (s.contains("sann_prediction_error")) {
+    const auto& e = s["sann_prediction_error"];
+    std::cout << fmt::format(
+        "S-ANN prediction RMSE: offline {:.4f} m, adapted {:.4f} m; later half of each "
+        "person's movements: {:.4f} m, {:.4f} m (adapted {})\n",
+        e["offline_rmse_m"].get<double>(), e["adapted_rmse_m"].get<double>(),
+        e["offline_later_half_rmse_m"].get<double>(), e["adapted_later_half_rmse_m"].get<double>(),
+        e["adaptation_timing"].get<std::string>());
+  }
   std::cout << "best setting at >= 95 %: "
             << (s["best_setting_at_95"].is_null() ? "none"
                                                   : s["best_setting_at_95"].get<std::string>())
@@ -748,11 +786,19 @@ void add_prediction_commands(CLI::App& cli) {
   c.make->add_option("--movements", c.data.movements, "movements per person")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  c.make->add_option("--tempo", c.data.tempo,
-                     "duration factor of the whole population (1: the default people; 1.3: 30 % slower,\n"
-                     "e.g. to test a predictor trained on other people)")
+  c.make
+      ->add_option(
+          "--tempo", c.data.tempo,
+          "duration factor of the whole population (1: the default people; 1.3: 30 % slower,\n"
+          "e.g. to test a predictor trained on other people)")
       ->capture_default_str()
       ->check(CLI::Range(0.5, 2.0));
+  c.make
+      ->add_option("--curvature", c.data.curvature,
+                   "arc factor of the whole population (1: the default people, arcs 0-10 % of the\n"
+                   "distance; 3: 0-30 %, people whose paths bow more than the training people's)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 3.0));
   c.make->add_flag("--json", c.json_make, "print one JSON object on stdout");
 
   c.train = cli.add_subcommand(
@@ -806,6 +852,9 @@ void add_prediction_commands(CLI::App& cli) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   c.eval->add_flag("--no-adapt", c.no_adapt, "use the offline network only (no RLS-PAA)");
+  c.eval->add_flag("--adapt-during-movements", c.adapt_during,
+                   "apply each RLS-PAA step as soon as its points have arrived, inside the\n"
+                   "movement (the thesis, table 5.1); default: after the movement has ended");
   c.eval
       ->add_option("--start-speed", c.ev.params.segmentation.start_speed,
                    "movement start threshold, m/s")
@@ -882,6 +931,7 @@ std::optional<int> run_prediction_command() {
     c.ev.params.adaptation.lambda2 = c.lambda2;
     c.ev.params.adaptation.initial_gain = c.gain;
     c.ev.params.adaptation.enabled = !c.no_adapt;
+    c.ev.params.adaptation.between_movements = !c.adapt_during;
     if (c.ev.params.approach_threshold >= c.ev.params.ignore_threshold)
       throw ConfigError("--ignore-threshold", "ignore_threshold",
                         std::to_string(c.ev.params.ignore_threshold),

@@ -23,8 +23,9 @@ struct ReachingDataOptions {
   std::filesystem::path out = "reaching-data";
   std::uint64_t seed = 1;
   int people = 10;
-  int movements = 60;  ///< per person
-  double tempo = 1.0;  ///< sim::ReachingSceneParams::tempo: > 1 a slower population
+  int movements = 60;      ///< per person
+  double tempo = 1.0;      ///< sim::ReachingSceneParams::tempo: > 1 a slower population
+  double curvature = 1.0;  ///< sim::ReachingSceneParams::curvature_scale: > 1 more curved paths
 };
 
 /// A loaded dataset: one session (and robot path) per person.

@@ -68,10 +68,17 @@ IntentionPredictor::IntentionPredictor(const IntentionParams& p, const RobotTraj
   fit_x_.assign(fit_t_.size(), Vec3::Zero());
   future_.assign(static_cast<std::size_t>(std::max(M, 1)), Vec3::Zero());
   past_.assign(static_cast<std::size_t>(std::max(N, 1)), Vec3::Zero());
+  if (model && p_.adaptation.enabled && p_.adaptation.between_movements) {
+    pending_x_.assign(
+        static_cast<std::size_t>(p_.adaptation.pending_windows) * static_cast<std::size_t>(N + M),
+        Vec3::Zero());
+    pending_phi_ = VecX::Zero(nf);
+  }
   reset();
 }
 
 void IntentionPredictor::reset() noexcept {
+  pending_ready_ = pending_count_;  // an abandoned movement's complete windows are still data
   seg_.reset();
   next_index_ = 0;
   start_ = 0;
@@ -85,6 +92,42 @@ void IntentionPredictor::reset() noexcept {
 
 void IntentionPredictor::reset_adaptation() noexcept {
   if (sann_) sann_->reset();
+  pending_head_ = pending_count_ = pending_ready_ = 0;
+}
+
+void IntentionPredictor::adapt_window(long j) noexcept {
+  const int N = sann_->past_points(), M = sann_->future_points();
+  if (pending_x_.empty()) {  // the thesis's timing: adapt now
+    for (int i = 0; i < M; ++i) future_[static_cast<std::size_t>(i)] = hist_x_[slot(j + 1 + i)];
+    sann_->adapt(hist_phi_[slot(j)], hist_x_[slot(j)], future_.data());
+    return;
+  }
+  const long cap = p_.adaptation.pending_windows;
+  if (pending_count_ == cap) {  // full: the oldest window goes
+    pending_head_ = (pending_head_ + 1) % cap;
+    --pending_count_;
+    if (pending_ready_ > 0) --pending_ready_;
+    ++dropped_adaptations_;
+  }
+  const std::size_t at = static_cast<std::size_t>((pending_head_ + pending_count_) % cap) *
+                         static_cast<std::size_t>(N + M);
+  for (int i = 0; i < N + M; ++i)
+    pending_x_[at + static_cast<std::size_t>(i)] = hist_x_[slot(j - N + 1 + i)];
+  ++pending_count_;
+}
+
+void IntentionPredictor::apply_pending(int steps) noexcept {
+  const int N = sann_->past_points(), M = sann_->future_points();
+  const long cap = p_.adaptation.pending_windows;
+  for (; steps > 0 && pending_ready_ > 0; --steps) {
+    const Vec3* w =
+        &pending_x_[static_cast<std::size_t>(pending_head_) * static_cast<std::size_t>(N + M)];
+    sann_->features(w, pending_phi_);
+    sann_->adapt(pending_phi_, w[N - 1], w + N);
+    pending_head_ = (pending_head_ + 1) % cap;
+    --pending_count_;
+    --pending_ready_;
+  }
 }
 
 Status IntentionPredictor::update(const TrackerFrame& frame, PredictionOutput& out) noexcept {
@@ -142,11 +185,11 @@ void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutpu
     for (int i = 0; i < N; ++i) past_[static_cast<std::size_t>(i)] = hist_x_[slot(k - N + 1 + i)];
     sann_->features(past_.data(), hist_phi_[slot(k)]);
   }
+  if (pending_ready_ > 0) apply_pending(p_.adaptation.steps_per_sample);
   const SegmentEvent ev = seg_.push(k, x);
   auto adapt_at = [&](long j) {  // the prediction made at j is complete at j + M
     if (!sann_ || j - N + 1 < first_ || j - N + 1 < start_ || j + M > k) return;
-    for (int i = 0; i < M; ++i) future_[static_cast<std::size_t>(i)] = hist_x_[slot(j + 1 + i)];
-    sann_->adapt(hist_phi_[slot(j)], hist_x_[slot(j)], future_.data());
+    adapt_window(j);
   };
   if (ev.started) {
     first_ = std::max(ev.first_sample, start_);
@@ -169,6 +212,7 @@ void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutpu
     out.moving = false;
     out.stopped = true;
     if (!decided_ && k - first_ + 1 >= p_.min_points) decide(out);
+    pending_ready_ = pending_count_;  // the movement's steps may now be applied
   }
 }
 

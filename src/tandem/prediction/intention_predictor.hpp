@@ -1,7 +1,9 @@
 #pragma once
 /// Is the operator's hand going for the robot? Thesis Alg. 2 run on a 30 Hz hand tracker:
 ///  1. collect the first `observed_points` samples of each sub-movement (segmentation.hpp),
-///  2. append `predicted_points` S-ANN predictions (sann.hpp, adapted online on every sample),
+///  2. append `predicted_points` S-ANN predictions (sann.hpp; its output layer adapted online
+///     from the windows inside each movement: after the movement by default, at most
+///     `adaptation.steps_per_sample` steps per sample; during it with between_movements false),
 ///  3. fit the minimum-jerk t_f with x_f = the robot end-effector at t_f (minimum_jerk.hpp),
 ///  4. RMS norm error < approach_threshold: approaching the robot; > ignore_threshold: ignore
 ///     (retracting, or going far from the robot); otherwise another object (sec. 5.5.4).
@@ -137,6 +139,10 @@ class IntentionPredictor {
   long gap_resets() const noexcept { return gap_resets_; }
   /// Adaptation steps of the S-ANN so far.
   long adaptations() const noexcept { return sann_ ? sann_->adaptations() : 0; }
+  /// Steps waiting for their movement to end or for their turn (adaptation.between_movements).
+  long pending_adaptations() const noexcept { return pending_count_; }
+  /// Deferred steps dropped because more than adaptation.pending_windows were waiting.
+  long dropped_adaptations() const noexcept { return dropped_adaptations_; }
 
   /// The points of the last decision's fit (observed then predicted), their stamps, and the fit.
   int last_fit_size() const noexcept { return fit_n_; }
@@ -150,6 +156,8 @@ class IntentionPredictor {
  private:
   void process_sample(double t, const Vec3& x, PredictionOutput& out) noexcept;
   void decide(PredictionOutput& out) noexcept;
+  void adapt_window(long j) noexcept;  // the prediction made at sample j, now complete
+  void apply_pending(int steps) noexcept;
   std::size_t slot(long index) const noexcept {
     return static_cast<std::size_t>(index % static_cast<long>(hist_x_.size()));
   }
@@ -168,6 +176,12 @@ class IntentionPredictor {
   bool have_last_ = false;
   double last_stamp_ = 0.0;
   Vec3 last_x_{Vec3::Zero()};
+
+  // Deferred adaptation windows (between_movements): a ring of windows of N + M positions;
+  // the oldest `pending_ready_` of them belong to movements that have ended.
+  std::vector<Vec3> pending_x_;
+  VecX pending_phi_;
+  long pending_head_ = 0, pending_count_ = 0, pending_ready_ = 0, dropped_adaptations_ = 0;
 
   // Current movement.
   bool decided_ = false;

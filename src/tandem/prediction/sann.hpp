@@ -77,9 +77,17 @@ struct RlsPaaParams {
   bool enabled = true;     ///< false: the offline network, never adapted
   double lambda1 = 0.999;  ///< forgetting factor, (0, 1]
   double lambda2 = 1.0;    ///< gain weight, [0, 2]; 0 gives a constant gain
-  /// f_0: F_0 = f_0 I. Small: larger gains made the held-out predictions worse (docs).
-  double initial_gain = 0.001;
+  /// f_0: F_0 = f_0 I. The largest of 0.001–0.1 that did not make the predictions of people
+  /// like the training people worse (chosen on a validation set, docs/prediction.md).
+  double initial_gain = 0.003;
   double max_gain_trace = 1e3;  ///< forgetting suspended above this trace(P)
+  /// When a movement's adaptation steps are applied. The thesis adapts during the movement
+  /// (table 5.1); ours by default: after the movement has ended, so that each movement is
+  /// predicted with what was learnt from the earlier ones. Measured (docs/prediction.md): the
+  /// steps from a movement's own early part made its later predictions worse.
+  bool between_movements = true;
+  int steps_per_sample = 4;   ///< deferred steps applied per tracker sample (bounded time)
+  int pending_windows = 150;  ///< deferred steps kept (5 s at 30 Hz); beyond, the oldest go
 
   template <class V>
   void visit(V& v) {
@@ -88,6 +96,9 @@ struct RlsPaaParams {
     v("lambda2", lambda2, Range::closed(0.0, 2.0));
     v("initial_gain", initial_gain, Range::positive());
     v("max_gain_trace", max_gain_trace, Range::positive());
+    v("between_movements", between_movements);
+    v("steps_per_sample", steps_per_sample, Range::closed(1, 1000));
+    v("pending_windows", pending_windows, Range::closed(1, 100000));
   }
 };
 

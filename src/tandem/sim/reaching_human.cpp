@@ -62,7 +62,7 @@ ReachingPerson sample_person(const ReachingSceneParams& scene, int id, std::uint
   p.duration_offset = scene.tempo * in(0.4, 0.7);
   p.duration_per_metre = scene.tempo * in(0.8, 1.4);
   p.asymmetry = in(-0.25, 0.25);
-  p.curvature = in(0.0, 0.10);
+  p.curvature = scene.curvature_scale * in(0.0, 0.10);
   Vec3 dir = Vec3::UnitZ() + 0.6 * unit_random(rng);  // arcs are mostly upwards
   p.curvature_direction = dir.normalized();
   p.correction_probability = in(0.0, 0.4);

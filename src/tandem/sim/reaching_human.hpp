@@ -56,13 +56,16 @@ struct ReachingSceneParams {
   /// Population tempo: every person's duration law and the clamp above are multiplied by it
   /// (> 1: a slower population than the default, e.g. to test a predictor trained on others).
   double tempo = 1.0;
-  double sample_period = 1.0 / 30.0;              ///< s, tracker period
-  double noise_min = 0.002, noise_max = 0.008;    ///< m, per-axis tracker noise range (per person)
-  double stamp_jitter = 0.002;                    ///< s, std of the stamp jitter
-  double dropout_probability = 0.02;              ///< per frame, start of a dropout burst
-  double dropout_mean_length = 2.0;               ///< frames, mean burst length (geometric)
-  double nan_probability = 0.002;                 ///< per frame, a NaN position
-  double out_of_order_probability = 0.002;        ///< per frame, an old frame delivered again
+  /// Population curvature: every person's arc height (0–10 % of the distance by default) is
+  /// multiplied by it (2: paths that bow twice as much; a population unlike the default one).
+  double curvature_scale = 1.0;
+  double sample_period = 1.0 / 30.0;            ///< s, tracker period
+  double noise_min = 0.002, noise_max = 0.008;  ///< m, per-axis tracker noise range (per person)
+  double stamp_jitter = 0.002;                  ///< s, std of the stamp jitter
+  double dropout_probability = 0.02;            ///< per frame, start of a dropout burst
+  double dropout_mean_length = 2.0;             ///< frames, mean burst length (geometric)
+  double nan_probability = 0.002;               ///< per frame, a NaN position
+  double out_of_order_probability = 0.002;      ///< per frame, an old frame delivered again
 };
 
 /// One person's style (drawn by sample_person).

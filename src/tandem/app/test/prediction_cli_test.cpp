@@ -61,6 +61,14 @@ TEST_F(PredictionCli, DataTrainEvalRoundTrip) {
     EXPECT_LE(s["accuracy"].get<double>(), 1.0);
     EXPECT_LE(s["correct"].get<int>(), s["decided"].get<int>());
   }
+  // The S-ANN alone, offline and adapted, over all movements and over each person's later half.
+  const auto& err = ev["sann_prediction_error"];
+  for (const char* k : {"offline_rmse_m", "adapted_rmse_m", "offline_later_half_rmse_m",
+                        "adapted_later_half_rmse_m"}) {
+    EXPECT_GT(err[k].get<double>(), 0.0) << k;
+    EXPECT_LT(err[k].get<double>(), 1.0) << k;
+  }
+  EXPECT_EQ(err["adaptation_timing"], "between movements");
   const fs::path folder = ev["folder"].get<std::string>();
   EXPECT_TRUE(fs::exists(dir_ / folder / "summary.json"));
   EXPECT_TRUE(fs::exists(dir_ / folder / "decisions.csv"));
@@ -135,6 +143,9 @@ TEST_F(PredictionCli, DataTrainEvalRoundTrip) {
 TEST_F(PredictionCli, BadInputExitsWithTwo) {
   ASSERT_EQ(tandem("make-reaching-data --out data --people 1 --movements 4", dir_).code, 0);
   EXPECT_EQ(tandem("make-reaching-data --people 0", dir_).code, 2);
+  EXPECT_EQ(tandem("make-reaching-data --out d2 --tempo 3", dir_).code, 2);
+  EXPECT_EQ(tandem("make-reaching-data --out d2 --curvature 4", dir_).code, 2);
+  EXPECT_FALSE(fs::exists(dir_ / "d2"));
   EXPECT_EQ(tandem("eval-prediction data --settings 20+10", dir_).code, 2);  // no model
   Result r = tandem("eval-prediction data --settings 20-10", dir_);
   EXPECT_EQ(r.code, 2);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -276,6 +277,66 @@ TEST(IntentionPredictor, UpdateAllocatesNothingWithTheNetwork) {
   EXPECT_EQ(decided, 1);
   EXPECT_EQ(pred.last_fit_size(), 30);
   EXPECT_GT(pred.adaptations(), 0);
+}
+
+// Default timing (ours): a movement's adaptation steps wait until it has ended, then are applied
+// a few per sample; with between_movements false (the thesis, table 5.1) they are applied as the
+// points arrive, inside the movement. Both apply the same number of steps.
+TEST(IntentionPredictor, AdaptsAfterTheMovementByDefaultAndDuringItOnRequest) {
+  EllipsePath robot(EllipsePathParams{});
+  SannModel m;
+  m.mlp = Mlp({9, 16, 30}, 5);
+  const Stream s = reach(
+      Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
+  long total[2] = {0, 0};
+  for (const bool between : {true, false}) {
+    IntentionParams p;
+    p.adaptation.between_movements = between;
+    IntentionPredictor pred(p, robot, &m);
+    PredictionOutput out;
+    long during = 0, waiting = 0, after_stop = -1;
+    for (const auto& f : s.frames) {
+      pred.update(f, out);
+      if (out.moving) during = pred.adaptations(), waiting = pred.pending_adaptations();
+      if (out.stopped) after_stop = 0;
+      if (after_stop >= 0 && pred.pending_adaptations() > 0) ++after_stop;
+    }
+    total[between ? 0 : 1] = pred.adaptations();
+    if (between) {
+      EXPECT_EQ(during, 0);
+      EXPECT_GT(waiting, 10);
+      EXPECT_EQ(pred.pending_adaptations(), 0);
+      EXPECT_GE(pred.adaptations(), waiting);
+      // Applied 4 per sample (steps_per_sample) once the movement had ended.
+      EXPECT_LE(after_stop, (pred.adaptations() + 3) / 4 + 1);
+    } else {
+      EXPECT_GT(during, 10);
+      EXPECT_EQ(pred.pending_adaptations(), 0);
+    }
+    EXPECT_EQ(pred.dropped_adaptations(), 0);
+  }
+  EXPECT_EQ(total[0], total[1]);
+}
+
+// More waiting steps than pending_windows: the oldest are dropped and counted, never overrun.
+TEST(IntentionPredictor, DeferredAdaptationKeepsAtMostPendingWindows) {
+  EllipsePath robot(EllipsePathParams{});
+  SannModel m;
+  m.mlp = Mlp({9, 16, 30}, 5);
+  IntentionParams p;
+  p.adaptation.pending_windows = 5;
+  IntentionPredictor pred(p, robot, &m);
+  const Stream s = reach(
+      Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
+  PredictionOutput out;
+  long most = 0;
+  for (const auto& f : s.frames) {
+    pred.update(f, out);
+    most = std::max(most, pred.pending_adaptations());
+  }
+  EXPECT_EQ(most, 5);
+  EXPECT_GT(pred.dropped_adaptations(), 0);
+  EXPECT_EQ(pred.adaptations(), 5);
 }
 
 TEST(IntentionPredictor, RejectsParametersThatDoNotFitTheNetwork) {

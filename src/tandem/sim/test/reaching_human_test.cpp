@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace tandem::sim {
@@ -120,7 +121,8 @@ TEST(ReachingHuman, TempoScalesThePopulationsDurations) {
   const ReachingPerson a = sample_person(normal, 2, 5), b = sample_person(slow, 2, 5);
   EXPECT_NEAR(b.duration_offset, 1.3 * a.duration_offset, 1e-12);
   EXPECT_NEAR(b.duration_per_metre, 1.3 * a.duration_per_metre, 1e-12);
-  const auto sa = simulate_reaching(a, normal, ee, 20, 4), sb = simulate_reaching(b, slow, ee, 20, 4);
+  const auto sa = simulate_reaching(a, normal, ee, 20, 4),
+             sb = simulate_reaching(b, slow, ee, 20, 4);
   ASSERT_EQ(sa.movements.size(), sb.movements.size());
   double da = 0.0, db = 0.0;
   for (std::size_t i = 0; i < sa.movements.size(); ++i) {
@@ -128,6 +130,31 @@ TEST(ReachingHuman, TempoScalesThePopulationsDurations) {
     db += sb.movements[i].t_end - sb.movements[i].t_start;
   }
   EXPECT_NEAR(db / da, 1.3, 0.05);
+}
+
+// A population whose paths bow three times as much: the same people, every arc 3 times as high,
+// so the hand strays farther from the straight line between a movement's start and end.
+TEST(ReachingHuman, CurvatureScalesThePopulationsArcs) {
+  ReachingSceneParams curved;
+  curved.curvature_scale = 3.0;
+  const ReachingSceneParams normal;
+  const ReachingPerson a = sample_person(normal, 4, 7), b = sample_person(curved, 4, 7);
+  EXPECT_NEAR(b.curvature, 3.0 * a.curvature, 1e-12);
+  EXPECT_EQ(b.duration_offset, a.duration_offset);
+  auto max_bow = [](const ReachingSession& s) {
+    double worst = 0.0;
+    for (const auto& f : s.frames) {
+      if (f.movement < 0) continue;
+      const auto& m = s.movements[static_cast<std::size_t>(f.movement)];
+      const Vec3 d = (m.to - m.from).normalized();
+      const Vec3 r = f.truth - m.from;
+      worst = std::max(worst, (r - r.dot(d) * d).norm() / (m.to - m.from).norm());
+    }
+    return worst;
+  };
+  const double bow_a = max_bow(simulate_reaching(a, normal, ee, 20, 4)),
+               bow_b = max_bow(simulate_reaching(b, curved, ee, 20, 4));
+  EXPECT_GT(bow_b, 1.5 * bow_a) << bow_a << " " << bow_b;
 }
 
 }  // namespace
