@@ -2,6 +2,8 @@
 // Savitzky–Golay segmentation, S-ANN features and RLS-PAA adaptation, and — on the frame that
 // decides — the S-ANN prediction and the minimum-jerk t_f fit. The timed frame is the deciding
 // one (the most expensive); BM_PredictionFrameAverage is the mean over a whole movement.
+// BM_PredictionFrameAtRest is the first frame after a movement has stopped, which applies
+// steps_per_sample (4) of the movement's deferred RLS-PAA steps (adaptation.between_movements).
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -60,6 +62,44 @@ void BM_PredictionFrame(benchmark::State& st) {
   if (!out.decided) st.SkipWithError("the timed frame did not decide");
 }
 BENCHMARK(BM_PredictionFrame);
+
+void BM_PredictionFrameAtRest(benchmark::State& st) {
+  const EllipsePath robot(EllipsePathParams{});
+  const SannModel m = model();
+  IntentionPredictor pred(IntentionParams{}, robot, &m);
+  const auto frames = movement(robot);
+  std::size_t stop_at = 0;
+  PredictionOutput out;
+  for (std::size_t i = 0; i < frames.size() && stop_at == 0; ++i) {
+    pred.update(frames[i], out);
+    if (out.stopped) stop_at = i;
+  }
+  double shift = 0.0;
+  long steps = 0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    pred.reset();
+    pred.reset_adaptation();
+    shift += 100.0;
+    for (std::size_t i = 0; i <= stop_at; ++i) {
+      TrackerFrame f = frames[i];
+      f.stamp += shift;
+      pred.update(f, out);
+    }
+    TrackerFrame f = frames[stop_at + 1];
+    f.stamp += shift;
+    const long before = pred.adaptations();
+    st.ResumeTiming();
+    pred.update(f, out);
+    benchmark::DoNotOptimize(out.rms);
+    st.PauseTiming();
+    steps = pred.adaptations() - before;
+    st.ResumeTiming();
+  }
+  if (steps != IntentionParams{}.adaptation.steps_per_sample)
+    st.SkipWithError("the timed frame did not apply steps_per_sample deferred steps");
+}
+BENCHMARK(BM_PredictionFrameAtRest);
 
 void BM_PredictionFrameAverage(benchmark::State& st) {
   const EllipsePath robot(EllipsePathParams{});

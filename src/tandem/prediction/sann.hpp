@@ -86,7 +86,7 @@ struct RlsPaaParams {
   /// predicted with what was learnt from the earlier ones. Measured (docs/prediction.md): the
   /// steps from a movement's own early part made its later predictions worse.
   bool between_movements = true;
-  int steps_per_sample = 4;   ///< deferred steps applied per tracker sample (bounded time)
+  int steps_per_sample = 4;   ///< deferred steps applied per sample while the hand rests
   int pending_windows = 150;  ///< deferred steps kept (5 s at 30 Hz); beyond, the oldest go
 
   template <class V>
