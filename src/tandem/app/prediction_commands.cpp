@@ -557,6 +557,52 @@ std::vector<PlotSpec> fit_plots(const FitPlot& fp, const std::string& what) {
   return out;
 }
 
+/// What adaptation of the output layer could reach on each person's later half at best: the
+/// layer fitted in hindsight to all windows of their first half, by least squares pulled towards
+/// the offline layer with weight 1/f0 (what RLS-PAA with λ1 = 1 holds after the first half).
+double hindsight_later_half_rmse(const ReachingDataset& d, const prediction::SannModel& model,
+                                 const prediction::RlsPaaParams& rls) {
+  prediction::RlsPaaParams off = rls;
+  off.enabled = false;
+  const prediction::SemiAdaptiveNet net(model, off);
+  const int N = net.past_points(), M = net.future_points(), nf = net.feature_size();
+  const double scale = model.position_scale;
+  double se = 0.0;
+  long cnt = 0;
+  VecX phi(nf), chi(3 * M);
+  for (const auto& session : d.sessions) {
+    ReachingDataset one;
+    one.sessions = {session};
+    std::vector<int> movement_of;
+    const auto tracks = movement_tracks(one, model.sample_period, &movement_of);
+    const int half = static_cast<int>(session.movements.size()) / 2;
+    MatX A = MatX::Identity(nf, nf) / rls.initial_gain;
+    MatX B = net.output_layer() / rls.initial_gain;
+    for (int pass = 0; pass < 2; ++pass) {
+      const MatX W = pass == 1 ? MatX(A.ldlt().solve(B)) : MatX();
+      for (std::size_t t = 0; t < tracks.size(); ++t) {
+        if ((movement_of[t] >= half) != (pass == 1)) continue;
+        const auto& tr = tracks[t];
+        for (int k = N - 1; k + M < static_cast<int>(tr.size()); ++k) {
+          net.features(&tr[static_cast<std::size_t>(k - N + 1)], phi);
+          for (int q = 0; q < M; ++q)
+            chi.segment<3>(3 * q) =
+                (tr[static_cast<std::size_t>(k + 1 + q)] - tr[static_cast<std::size_t>(k)]) / scale;
+          if (pass == 0) {
+            A.noalias() += phi * phi.transpose();
+            B.noalias() += phi * chi.transpose();
+            continue;
+          }
+          const VecX e = chi - W.transpose() * phi;
+          for (int q = 0; q < M; ++q) se += e.segment<3>(3 * q).squaredNorm() * scale * scale;
+          cnt += M;
+        }
+      }
+    }
+  }
+  return cnt ? std::sqrt(se / cnt) : std::nan("");
+}
+
 /// Prediction error of the S-ANN alone over every tracked movement, offline vs adapted by
 /// RLS-PAA (one person at a time: the adaptation carries over their movements; with
 /// between_movements a track's steps are applied after it), over all movements and over the
@@ -616,6 +662,7 @@ nlohmann::json sann_error(const ReachingDataset& d, const prediction::SannModel&
           {"adapted_rmse_m", rmse(1, 0)},
           {"offline_later_half_rmse_m", rmse(0, 1)},
           {"adapted_later_half_rmse_m", rmse(1, 1)},
+          {"hindsight_later_half_rmse_m", hindsight_later_half_rmse(d, model, rls)},
           {"adaptation_timing", rls.between_movements ? "between movements" : "during movements"},
           {"points", cnt[0][0]}};
 }
@@ -759,10 +806,11 @@ void print_eval_table(const nlohmann::json& s) {
     const auto& e = s["sann_prediction_error"];
     std::cout << fmt::format(
         "S-ANN prediction RMSE: offline {:.4f} m, adapted {:.4f} m; later half of each "
-        "person's movements: {:.4f} m, {:.4f} m (adapted {})\n",
+        "person's movements: {:.4f} m, {:.4f} m (adapted {}; output layer fitted in hindsight "
+        "to the first half: {:.4f} m)\n",
         e["offline_rmse_m"].get<double>(), e["adapted_rmse_m"].get<double>(),
         e["offline_later_half_rmse_m"].get<double>(), e["adapted_later_half_rmse_m"].get<double>(),
-        e["adaptation_timing"].get<std::string>());
+        e["adaptation_timing"].get<std::string>(), e["hindsight_later_half_rmse_m"].get<double>());
   }
   std::cout << "best setting at >= 95 %: "
             << (s["best_setting_at_95"].is_null() ? "none"

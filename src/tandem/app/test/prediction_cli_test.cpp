@@ -64,7 +64,7 @@ TEST_F(PredictionCli, DataTrainEvalRoundTrip) {
   // The S-ANN alone, offline and adapted, over all movements and over each person's later half.
   const auto& err = ev["sann_prediction_error"];
   for (const char* k : {"offline_rmse_m", "adapted_rmse_m", "offline_later_half_rmse_m",
-                        "adapted_later_half_rmse_m"}) {
+                        "adapted_later_half_rmse_m", "hindsight_later_half_rmse_m"}) {
     EXPECT_GT(err[k].get<double>(), 0.0) << k;
     EXPECT_LT(err[k].get<double>(), 1.0) << k;
   }
