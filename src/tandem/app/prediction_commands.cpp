@@ -457,7 +457,7 @@ nlohmann::json metrics(const ReachingDataset& d, const SettingResult& r) {
   long n = 0, decided = 0, correct = 0, misses = 0, false_alarms = 0, unsafe = 0, spurious = 0;
   long n_robot = 0, robot_decided = 0;
   double t_sum = 0, t_det_sum = 0, rms_robot = 0, rms_robot_sq = 0;
-  long t_n = 0, receded = 0, receded_object = 0;
+  long t_n = 0, receded = 0, receded_object = 0, homed = 0, homed_object = 0;
   std::map<std::string, std::map<std::string, long>> confusion;
   for (std::size_t i = 0; i < d.sessions.size(); ++i) {
     const auto& s = d.sessions[i];
@@ -477,6 +477,8 @@ nlohmann::json metrics(const ReachingDataset& d, const SettingResult& r) {
         ++t_n;
         receded += o.receded;
         receded_object += o.receded && m.target == ReachTarget::object;
+        homed += o.homed;
+        homed_object += o.homed && m.target == ReachTarget::object;
         if (robot) {
           ++robot_decided;
           rms_robot += o.rms;
@@ -515,6 +517,8 @@ nlohmann::json metrics(const ReachingDataset& d, const SettingResult& r) {
           {"mean_detection_delay_s", t_n ? (t_sum - t_det_sum) / t_n : std::nan("")},
           {"receded_to_ignore", receded},
           {"receded_to_ignore_object", receded_object},
+          {"homed_to_ignore", homed},
+          {"homed_to_ignore_object", homed_object},
           {"robot_movements", n_robot},
           {"mean_rms_robot_m", mean_rms},
           {"std_rms_robot_m", sd_rms},
@@ -701,7 +705,7 @@ nlohmann::json eval_prediction(const EvalPredictionOptions& o) {
   std::string csv =
       "setting,person,movement,target,intention,onset_time,detected_onset_time,decision_time,"
       "t_start,decision_after_onset,decision_after_detected_onset,rms,final_time,observed,"
-      "predicted,start_distance,receding,receded\n";
+      "predicted,start_distance,receding,receded,home_rms,homed\n";
   for (const auto& st : settings) {
     const bool plots = st.observed == 20 && st.predicted == 10;
     const SettingResult r = run_setting(d, st, o.params, model ? &*model : nullptr, plots);
@@ -716,15 +720,16 @@ nlohmann::json eval_prediction(const EvalPredictionOptions& o) {
       const auto& s = d.sessions[static_cast<std::size_t>(dec.person)];
       const sim::ReachingMovement* mv =
           dec.movement >= 0 ? &s.movements[static_cast<std::size_t>(dec.movement)] : nullptr;
-      csv += fmt::format(
-          "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", st.name(), dec.person,
-          dec.movement, mv ? sim::to_string(mv->target) : "none",
-          prediction::to_string(dec.out.intention), num(dec.out.onset_time),
-          num(dec.out.detected_onset_time), num(dec.out.decision_time),
-          mv ? num(mv->t_start) : "nan", mv ? num(dec.out.decision_time - mv->t_start) : "nan",
-          num(dec.out.decision_time - dec.out.detected_onset_time), num(dec.out.rms),
-          num(dec.out.final_time), dec.out.observed, dec.out.predicted, num(dec.out.start_distance),
-          num(dec.out.receding), dec.out.receded ? 1 : 0);
+      csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", st.name(),
+                         dec.person, dec.movement, mv ? sim::to_string(mv->target) : "none",
+                         prediction::to_string(dec.out.intention), num(dec.out.onset_time),
+                         num(dec.out.detected_onset_time), num(dec.out.decision_time),
+                         mv ? num(mv->t_start) : "nan",
+                         mv ? num(dec.out.decision_time - mv->t_start) : "nan",
+                         num(dec.out.decision_time - dec.out.detected_onset_time), num(dec.out.rms),
+                         num(dec.out.final_time), dec.out.observed, dec.out.predicted,
+                         num(dec.out.start_distance), num(dec.out.receding),
+                         dec.out.receded ? 1 : 0, num(dec.out.home_rms), dec.out.homed ? 1 : 0);
     }
     if (plots && r.robot_plot.have)
       write_svg(
@@ -940,6 +945,16 @@ void add_prediction_commands(CLI::App& cli) {
                    "end-effector, m")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  c.eval
+      ->add_option("--home-rule", c.ev.params.home_rule,
+                   "not in the thesis: 'other object' -> 'ignore' when the hand goes back to where "
+                   "it rests most, learnt from the stream (true/false)")
+      ->capture_default_str();
+  c.eval
+      ->add_option("--home-threshold", c.ev.params.home_threshold,
+                   "RMS of the fit to the learnt home below which a movement is going home, m")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   c.eval->add_flag("--json", c.json_eval, "print one JSON object on stdout");
 }
 

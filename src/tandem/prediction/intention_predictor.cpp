@@ -51,7 +51,7 @@ const IntentionParams& checked(const IntentionParams& p, const SannModel* model)
 
 IntentionPredictor::IntentionPredictor(const IntentionParams& p, const RobotTrajectory& robot,
                                        const SannModel* model)
-    : p_(checked(p, model)), robot_(robot), seg_(p_.segmentation) {
+    : p_(checked(p, model)), robot_(robot), seg_(p_.segmentation), rest_places_(p_.rest_places) {
   int N = 0, M = 0, nf = 0;
   if (model) {
     sann_.emplace(*model, p_.adaptation);
@@ -80,6 +80,7 @@ IntentionPredictor::IntentionPredictor(const IntentionParams& p, const RobotTraj
 void IntentionPredictor::reset() noexcept {
   pending_ready_ = pending_count_;  // an abandoned movement's complete windows are still data
   seg_.reset();
+  rest_n_ = 0;
   next_index_ = 0;
   start_ = 0;
   have_last_ = false;
@@ -93,6 +94,20 @@ void IntentionPredictor::reset() noexcept {
 void IntentionPredictor::reset_adaptation() noexcept {
   if (sann_) sann_->reset();
   pending_head_ = pending_count_ = pending_ready_ = 0;
+  rest_places_.reset();
+}
+
+void IntentionPredictor::finish_rest() noexcept {
+  // The samples from the movement's first one on were counted as rest before the start was
+  // detected: take them out.
+  for (long j = std::max(first_, rest_first_); j < next_index_ - 1 && rest_n_ > 0; ++j) {
+    rest_sum_ -= hist_x_[slot(j)];
+    --rest_n_;
+  }
+  if (rest_n_ > 0 && first_ > rest_first_)
+    rest_places_.add_rest(rest_sum_ / static_cast<double>(rest_n_),
+                          hist_t_[slot(first_ - 1)] - rest_t0_);
+  rest_n_ = 0;
 }
 
 void IntentionPredictor::adapt_window(long j) noexcept {
@@ -205,6 +220,7 @@ void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutpu
     out.receded = false;
     out.observed = out.predicted = 0;
     for (long j = first_ + N - 1; j <= k - M; ++j) adapt_at(j);  // catch up (table 5.1)
+    finish_rest();
   } else if (out.moving) {
     adapt_at(k - M);
   }
@@ -214,6 +230,12 @@ void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutpu
     out.stopped = true;
     if (!decided_ && k - first_ + 1 >= p_.min_points) decide(out);
     pending_ready_ = pending_count_;  // the movement's steps may now be applied
+    rest_n_ = 0;                      // a new rest begins
+  }
+  if (!out.moving) {
+    if (rest_n_ == 0) rest_sum_.setZero(), rest_first_ = k, rest_t0_ = t;
+    rest_sum_ += x;
+    ++rest_n_;
   }
 }
 
@@ -250,7 +272,8 @@ void IntentionPredictor::decide(PredictionOutput& out) noexcept {
   const std::size_t end = static_cast<std::size_t>(n - 1);
   out.start_distance = (fit_xi_ - robot_.position(fit_ti_)).norm();
   out.receding = (fit_x_[end] - robot_.position(fit_t_[end])).norm() - out.start_distance;
-  out.receded = false;
+  out.receded = out.homed = false;
+  out.home_rms = 0.0;
   if (last_fit_.status == Status::invalid_input)
     out.intention = Intention::none;
   else if (last_fit_.rms < p_.approach_threshold)
@@ -261,8 +284,23 @@ void IntentionPredictor::decide(PredictionOutput& out) noexcept {
            out.receding > p_.receding_margin) {
     out.intention = Intention::ignore;
     out.receded = true;
-  } else
+  } else {
     out.intention = Intention::other_object;
+    Vec3 home;
+    if (p_.home_rule && rest_places_.home(home) &&
+        (fit_xi_ - home).norm() > p_.rest_places.radius) {
+      home_target_.set(home);
+      const MinJerkFit h =
+          fit_minimum_jerk(fit_t_.data(), fit_x_.data(), n, fit_xi_, fit_ti_, home_target_, p_.fit);
+      if (h.status != Status::invalid_input) {
+        out.home_rms = h.rms;
+        if (h.rms < p_.home_threshold) {
+          out.intention = Intention::ignore;
+          out.homed = true;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace tandem::prediction

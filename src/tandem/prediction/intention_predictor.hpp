@@ -15,6 +15,11 @@
 ///     last S-ANN prediction, or the last tracked point without the network), each compared
 ///     with the end-effector at that point's time. Movements that start elsewhere are left to
 ///     the thesis rule: objects may lie farther from the moving tool than the start.
+///  6. optional, not in the thesis (`home_rule`, docs/prediction.md): an "other object" decision
+///     becomes "ignore" when the movement is going home: the hand's home, the place it rests
+///     most, is learnt from the stream (rest_places.hpp), and the minimum-jerk fit of the same
+///     points with x_f = home has an RMS below `home_threshold`. Movements that start at home
+///     are left alone.
 /// A movement that stops before `observed_points` samples is decided at its stop with what was
 /// seen, if at least `min_points`.
 ///
@@ -32,6 +37,7 @@
 #include "tandem/core/status.hpp"
 #include "tandem/core/types.hpp"
 #include "tandem/prediction/minimum_jerk.hpp"
+#include "tandem/prediction/rest_places.hpp"
 #include "tandem/prediction/robot_trajectory.hpp"
 #include "tandem/prediction/sann.hpp"
 #include "tandem/prediction/segmentation.hpp"
@@ -61,6 +67,11 @@ struct IntentionParams {
   bool receding_rule = true;
   double receding_margin = 0.10;        ///< m, growth of the hand–end-effector distance
   double receding_start_radius = 0.20;  ///< m, the movement must start this close to the tool
+  /// Not in the thesis: "other object" → "ignore" when the movement goes to the hand's learnt
+  /// home (file comment, step 6).
+  bool home_rule = true;
+  double home_threshold = 0.10;  ///< m, RMS of the fit with x_f = home below: going home
+  RestPlaceParams rest_places;
   SegmentationParams segmentation;
   MinJerkFitParams fit;
   RlsPaaParams adaptation;
@@ -77,6 +88,9 @@ struct IntentionParams {
     v("receding_rule", receding_rule);
     v("receding_margin", receding_margin, Range::non_negative(), "m");
     v("receding_start_radius", receding_start_radius, Range::non_negative(), "m");
+    v("home_rule", home_rule);
+    v("home_threshold", home_threshold, Range::positive(), "m");
+    v.section("rest_places", rest_places);
     v.section("segmentation", segmentation);
     v.section("fit", fit);
     v.section("adaptation", adaptation);
@@ -110,6 +124,8 @@ struct PredictionOutput {
   double receding = 0.0;
   double start_distance = 0.0;  ///< m, hand to end-effector at the first fitted sample
   bool receded = false;         ///< the receding rule turned "other object" into "ignore"
+  bool homed = false;           ///< the home rule turned "other object" into "ignore"
+  double home_rms = 0.0;        ///< m, RMS of the fit with x_f = home (0: not tried)
   double final_time = 0.0;      ///< s, fitted t_f
   int observed = 0;             ///< tracked points used by the decision
   int predicted = 0;            ///< S-ANN points used by the decision
@@ -130,8 +146,10 @@ class IntentionPredictor {
 
   /// Forgets the stream (segmentation, history); keeps the adapted network.
   void reset() noexcept;
-  /// Also forgets the online adaptation of the network.
+  /// Also forgets what was learnt about the person: the network's adaptation and the rest places.
   void reset_adaptation() noexcept;
+  /// The learnt home, if known (home_rule).
+  bool home(Vec3& out) const noexcept { return rest_places_.home(out); }
 
   long invalid_frames() const noexcept { return invalid_frames_; }
   long out_of_order_frames() const noexcept { return out_of_order_frames_; }
@@ -158,6 +176,7 @@ class IntentionPredictor {
   void process_sample(double t, const Vec3& x, PredictionOutput& out) noexcept;
   void decide(PredictionOutput& out) noexcept;
   void adapt_window(long j) noexcept;  // the prediction made at sample j, now complete
+  void finish_rest() noexcept;         // a movement has started: the rest before it is over
   void apply_pending(int steps) noexcept;
   std::size_t slot(long index) const noexcept {
     return static_cast<std::size_t>(index % static_cast<long>(hist_x_.size()));
@@ -183,6 +202,13 @@ class IntentionPredictor {
   std::vector<Vec3> pending_x_;
   VecX pending_phi_;
   long pending_head_ = 0, pending_count_ = 0, pending_ready_ = 0, dropped_adaptations_ = 0;
+
+  // Rest places (home_rule): the current rest's running sum from sample rest_first_ on.
+  RestPlaces rest_places_;
+  FixedPoint home_target_;
+  Vec3 rest_sum_{Vec3::Zero()};
+  long rest_first_ = 0, rest_n_ = 0;
+  double rest_t0_ = 0.0;
 
   // Current movement.
   bool decided_ = false;

@@ -66,6 +66,17 @@ class EllipsePath final : public RobotTrajectory {
   EllipsePathParams p_;
 };
 
+/// A target that does not move (e.g. the hand's rest position), settable without allocation.
+class FixedPoint final : public RobotTrajectory {
+ public:
+  explicit FixedPoint(const Vec3& p = Vec3::Zero()) : p_(p) {}
+  void set(const Vec3& p) noexcept { p_ = p; }
+  Vec3 position(double) const noexcept override { return p_; }
+
+ private:
+  Vec3 p_;
+};
+
 /// Adapter for any callable (e.g. a planner's interpolator). The callable must be real-time
 /// safe if the predictor is used in a real-time loop.
 class FunctionTrajectory final : public RobotTrajectory {

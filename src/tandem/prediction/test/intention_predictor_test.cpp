@@ -181,6 +181,65 @@ TEST(IntentionPredictor, RecedingRuleIgnoresMovementsAwayFromTheRobotOnly) {
   }
 }
 
+/// Rest at `home`, then minimum-jerk moves through `stops` (each `T` s, then `rest` s still).
+Stream tour(const Vec3& home, const std::vector<Vec3>& stops, double T, double rest) {
+  Stream s;
+  Vec3 from = home;
+  double t = 0.0, t0 = rest;
+  for (const Vec3& to : stops) {
+    for (; t < t0 + T + rest; t += kDt)
+      s.frames.push_back({t, minimum_jerk_position(from, to, t0, t0 + T, t), true});
+    from = to;
+    t0 += T + rest;
+  }
+  return s;
+}
+
+// The home rule (ours): a move back to the place the hand rests most, learnt from the stream,
+// lets the robot go on; the thesis's rule pauses it ("another object"). Moves from home to an
+// object, and from an object to another, still pause it.
+TEST(IntentionPredictor, HomeRuleLetsTheRobotGoOnForAMoveBackHome) {
+  EllipsePath robot(EllipsePathParams{});
+  const Vec3 home(1.05, 0.25, 0.05), a(0.95, -0.35, 0.08), b(0.30, 0.50, 0.15);
+  const Stream s = tour(home, {a, home, a, home, a, b, home, a, home}, 1.0, 1.0);
+  std::vector<Intention> with, without;
+  std::vector<bool> homed;
+  for (const bool rule : {true, false}) {
+    IntentionParams p = no_network();
+    p.home_rule = rule;
+    IntentionPredictor pred(p, robot, nullptr);
+    const Decisions d = run(pred, s);
+    ASSERT_EQ(d.decisions.size(), 9u);
+    for (const auto& o : d.decisions) {
+      (rule ? with : without).push_back(o.intention);
+      if (rule) homed.push_back(o.homed);
+    }
+    if (rule) {
+      Vec3 h;
+      ASSERT_TRUE(pred.home(h));
+      EXPECT_LT((h - home).norm(), 0.01);
+    }
+  }
+  // Home is known once it has 3 rests: the first rest, and those after moves 1 and 3, counted
+  // when the next move starts; so moves 6 and 8 are the first it can act on.
+  const std::vector<bool> back_home{false, true, false, true, false, false, true, false, true};
+  for (std::size_t i = 0; i < 9; ++i) {
+    SCOPED_TRACE(i);
+    if (!back_home[i]) {
+      EXPECT_EQ(with[i], without[i]);
+      EXPECT_FALSE(homed[i]);
+      continue;
+    }
+    EXPECT_EQ(without[i], Intention::other_object);  // the thesis's rule: a false alarm
+    if (i >= 6) {
+      EXPECT_TRUE(homed[i]);
+      EXPECT_EQ(with[i], Intention::ignore);
+    }
+  }
+  EXPECT_EQ(with[0], Intention::other_object);  // home → a object: still pauses
+  EXPECT_EQ(with[5], Intention::other_object);  // a → b: still pauses
+}
+
 TEST(IntentionPredictor, BadFramesAreSkippedAndCounted) {
   EllipsePath robot(EllipsePathParams{});
   IntentionPredictor clean(no_network(), robot, nullptr), dirty(no_network(), robot, nullptr);
@@ -277,6 +336,22 @@ TEST(IntentionPredictor, UpdateAllocatesNothingWithTheNetwork) {
   EXPECT_EQ(decided, 1);
   EXPECT_EQ(pred.last_fit_size(), 30);
   EXPECT_GT(pred.adaptations(), 0);
+  // Moves back and forth to a learnt home: rest places, the home fit, deferred adaptation.
+  const Stream t = tour(Vec3(1.05, 0.25, 0.05),
+                        {Vec3(0.95, -0.35, 0.08), Vec3(1.05, 0.25, 0.05), Vec3(0.95, -0.35, 0.08),
+                         Vec3(1.05, 0.25, 0.05), Vec3(0.95, -0.35, 0.08), Vec3(1.05, 0.25, 0.05)},
+                        1.0, 1.0);
+  IntentionPredictor again(p, robot, &m);
+  int homed = 0;
+  {
+    MallocGuard g;
+    for (const auto& f : t.frames) {
+      again.update(f, out);
+      homed += out.decided && out.homed;
+    }
+    EXPECT_EQ(g.count(), 0);
+  }
+  EXPECT_GT(homed, 0);
 }
 
 // Default timing (ours): a movement's adaptation steps wait until it has ended, then are applied
