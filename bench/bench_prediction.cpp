@@ -2,6 +2,8 @@
 // Savitzky–Golay segmentation, S-ANN features and RLS-PAA adaptation, and — on the frame that
 // decides — the S-ANN prediction and the minimum-jerk t_f fit. The timed frame is the deciding
 // one (the most expensive); BM_PredictionFrameAverage is the mean over a whole movement.
+// BM_PredictionFrameGoingHome is a deciding frame that also fits the way to the learnt home (the
+// home rule: a move back home, which the thesis's rule would take for another object).
 // BM_PredictionFrameAtRest is the first frame after a movement has stopped, which applies
 // steps_per_sample (4) of the movement's deferred RLS-PAA steps (adaptation.between_movements).
 #include <vector>
@@ -62,6 +64,48 @@ void BM_PredictionFrame(benchmark::State& st) {
   if (!out.decided) st.SkipWithError("the timed frame did not decide");
 }
 BENCHMARK(BM_PredictionFrame);
+
+void BM_PredictionFrameGoingHome(benchmark::State& st) {
+  const EllipsePath robot(EllipsePathParams{});
+  const SannModel m = model();
+  IntentionPredictor pred(IntentionParams{}, robot, &m);
+  // Home, an object 0.6 m away and back, three times: home is known by the last move back.
+  const Vec3 home(1.05, 0.25, 0.05), object(0.95, -0.35, 0.08);
+  std::vector<TrackerFrame> frames;
+  Vec3 from = home;
+  double t = 0.0, t0 = 1.0;
+  for (const Vec3& to : {object, home, object, home, object, home}) {
+    for (; t < t0 + 2.0; t += 1.0 / 30.0)
+      frames.push_back({t, minimum_jerk_position(from, to, t0, t0 + 1.0, t), true});
+    from = to;
+    t0 += 2.0;
+  }
+  std::size_t decide_at = 0;
+  PredictionOutput out;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    pred.update(frames[i], out);
+    if (out.decided) decide_at = i;
+  }
+  double shift = 0.0;
+  for (auto _ : st) {
+    st.PauseTiming();
+    pred.reset();
+    pred.reset_adaptation();
+    shift += 100.0;
+    for (std::size_t i = 0; i < decide_at; ++i) {
+      TrackerFrame f = frames[i];
+      f.stamp += shift;
+      pred.update(f, out);
+    }
+    TrackerFrame f = frames[decide_at];
+    f.stamp += shift;
+    st.ResumeTiming();
+    pred.update(f, out);
+    benchmark::DoNotOptimize(out.rms);
+  }
+  if (!out.decided || out.home_rms <= 0.0) st.SkipWithError("the timed frame did not fit home");
+}
+BENCHMARK(BM_PredictionFrameGoingHome)->Iterations(3000);
 
 void BM_PredictionFrameAtRest(benchmark::State& st) {
   const EllipsePath robot(EllipsePathParams{});
