@@ -5,7 +5,7 @@
 // BM_PredictionFrameGoingHome is a deciding frame that also fits the way to the learnt home (the
 // home rule: a move back home, which the thesis's rule would take for another object).
 // BM_PredictionFrameAtRest is the first frame after a movement has stopped, which applies
-// steps_per_sample (4) of the movement's deferred RLS-PAA steps (adaptation.between_movements).
+// steps_per_frame (4) of the movement's deferred RLS-PAA steps (adaptation.between_movements).
 #include <vector>
 
 #include <benchmark/benchmark.h>
@@ -140,8 +140,8 @@ void BM_PredictionFrameAtRest(benchmark::State& st) {
     steps = pred.adaptations() - before;
     st.ResumeTiming();
   }
-  if (steps != IntentionParams{}.adaptation.steps_per_sample)
-    st.SkipWithError("the timed frame did not apply steps_per_sample deferred steps");
+  if (steps != IntentionParams{}.adaptation.steps_per_frame)
+    st.SkipWithError("the timed frame did not apply steps_per_frame deferred steps");
 }
 BENCHMARK(BM_PredictionFrameAtRest);
 

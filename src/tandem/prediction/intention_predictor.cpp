@@ -157,6 +157,9 @@ Status IntentionPredictor::update(const TrackerFrame& frame, PredictionOutput& o
     out = state_;
     return Status::invalid_input;
   }
+  // Deferred adaptation steps, once per frame (not per sample: a frame can bring filled
+  // samples too) and only while the hand rests, so a frame that may decide never pays for them.
+  if (pending_ready_ > 0 && !state_.moving) apply_pending(p_.adaptation.steps_per_frame);
   if (!frame.valid) {
     ++dropped_frames_;  // the gap is bridged (or not) when the hand is seen again
     out = state_;
@@ -200,8 +203,6 @@ void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutpu
     for (int i = 0; i < N; ++i) past_[static_cast<std::size_t>(i)] = hist_x_[slot(k - N + 1 + i)];
     sann_->features(past_.data(), hist_phi_[slot(k)]);
   }
-  // Deferred steps only while the hand rests: a moving frame (which may decide) never pays.
-  if (pending_ready_ > 0 && !out.moving) apply_pending(p_.adaptation.steps_per_sample);
   const SegmentEvent ev = seg_.push(k, x);
   auto adapt_at = [&](long j) {  // the prediction made at j is complete at j + M
     if (!sann_ || j - N + 1 < first_ || j - N + 1 < start_ || j + M > k) return;

@@ -3,7 +3,7 @@
 ///  1. collect the first `observed_points` samples of each sub-movement (segmentation.hpp),
 ///  2. append `predicted_points` S-ANN predictions (sann.hpp; its output layer adapted online
 ///     from the windows inside each movement: after the movement by default, at most
-///     `adaptation.steps_per_sample` steps per sample while the hand rests, so a moving frame
+///     `adaptation.steps_per_frame` steps per frame while the hand rests, so a moving frame
 ///     never pays for them; during the movement with between_movements false),
 ///  3. fit the minimum-jerk t_f with x_f = the robot end-effector at t_f (minimum_jerk.hpp),
 ///  4. RMS norm error < approach_threshold: approaching the robot; > ignore_threshold: ignore

@@ -382,7 +382,7 @@ TEST(IntentionPredictor, AdaptsAfterTheMovementByDefaultAndDuringItOnRequest) {
       EXPECT_GT(waiting, 10);
       EXPECT_EQ(pred.pending_adaptations(), 0);
       EXPECT_GE(pred.adaptations(), waiting);
-      // Applied 4 per sample (steps_per_sample) once the movement had ended.
+      // Applied 4 per frame (steps_per_frame) once the movement had ended.
       EXPECT_LE(after_stop, (pred.adaptations() + 3) / 4 + 1);
     } else {
       EXPECT_GT(during, 10);
@@ -391,6 +391,30 @@ TEST(IntentionPredictor, AdaptsAfterTheMovementByDefaultAndDuringItOnRequest) {
     EXPECT_EQ(pred.dropped_adaptations(), 0);
   }
   EXPECT_EQ(total[0], total[1]);
+}
+
+// A frame that brings filled samples (a dropout bridged) still applies at most steps_per_frame
+// deferred steps: the bound is per frame, which is what the real-time budget is about.
+TEST(IntentionPredictor, AFrameAppliesAtMostStepsPerFrameDeferredSteps) {
+  EllipsePath robot(EllipsePathParams{});
+  SannModel m;
+  m.mlp = Mlp({9, 16, 30}, 5);
+  IntentionPredictor pred(IntentionParams{}, robot, &m);
+  const Stream s = reach(
+      Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
+  PredictionOutput out;
+  std::size_t i = 0;
+  for (; i < s.frames.size() && !out.stopped; ++i) pred.update(s.frames[i], out);
+  ASSERT_TRUE(out.stopped);
+  ASSERT_GT(pred.pending_adaptations(), 12);
+  long most = 0;
+  for (i += 3; i < s.frames.size(); i += 4) {  // 3 missing samples before each frame
+    const long before = pred.adaptations();
+    pred.update(s.frames[i], out);
+    most = std::max(most, pred.adaptations() - before);
+  }
+  EXPECT_GT(pred.filled_samples(), 0);
+  EXPECT_EQ(most, 4);
 }
 
 // More waiting steps than pending_windows: the oldest are dropped and counted, never overrun.
