@@ -33,35 +33,58 @@ SannModel model() {
   return m;
 }
 
+/// The first frame index at which `when(out)` holds, replaying `frames` once.
+template <class When>
+std::size_t first_frame(IntentionPredictor& pred, const std::vector<TrackerFrame>& frames,
+                        When when) {
+  PredictionOutput out;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    pred.update(frames[i], out);
+    if (when(out) && at == 0) at = i;
+  }
+  return at;
+}
+
+/// Times frame `at` of `frames`: every iteration forgets everything (stream and adaptation),
+/// replays the frames before it untimed, then times that one. Returns the timed frame's output
+/// and the adaptation steps it applied.
+PredictionOutput time_frame(benchmark::State& st, IntentionPredictor& pred,
+                            const std::vector<TrackerFrame>& frames, std::size_t at, long& steps) {
+  PredictionOutput out;
+  double shift = 0.0;  // stamps keep increasing across iterations
+  for (auto _ : st) {
+    st.PauseTiming();
+    pred.reset();
+    pred.reset_adaptation();
+    shift += 100.0;
+    for (std::size_t i = 0; i < at; ++i) {
+      TrackerFrame f = frames[i];
+      f.stamp += shift;
+      pred.update(f, out);
+    }
+    TrackerFrame f = frames[at];
+    f.stamp += shift;
+    const long before = pred.adaptations();
+    st.ResumeTiming();
+    pred.update(f, out);
+    benchmark::DoNotOptimize(out.rms);
+    st.PauseTiming();
+    steps = pred.adaptations() - before;
+    st.ResumeTiming();
+  }
+  return out;
+}
+
 void BM_PredictionFrame(benchmark::State& st) {
   const EllipsePath robot(EllipsePathParams{});
   const SannModel m = model();
   IntentionPredictor pred(IntentionParams{}, robot, &m);
   const auto frames = movement(robot);
-  std::size_t decide_at = 0;
-  PredictionOutput out;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    pred.update(frames[i], out);
-    if (out.decided) decide_at = i;
-  }
-  pred.reset();
-  double shift = 0.0;  // stamps keep increasing across repetitions
-  for (auto _ : st) {
-    st.PauseTiming();
-    pred.reset();
-    shift += 100.0;
-    for (std::size_t i = 0; i < decide_at; ++i) {
-      TrackerFrame f = frames[i];
-      f.stamp += shift;
-      pred.update(f, out);
-    }
-    TrackerFrame f = frames[decide_at];
-    f.stamp += shift;
-    st.ResumeTiming();
-    pred.update(f, out);
-    benchmark::DoNotOptimize(out.rms);
-  }
-  if (!out.decided) st.SkipWithError("the timed frame did not decide");
+  const std::size_t at = first_frame(pred, frames, [](const auto& o) { return o.decided; });
+  long steps = 0;
+  if (!time_frame(st, pred, frames, at, steps).decided)
+    st.SkipWithError("the timed frame did not decide");
 }
 BENCHMARK(BM_PredictionFrame);
 
@@ -80,29 +103,10 @@ void BM_PredictionFrameGoingHome(benchmark::State& st) {
     from = to;
     t0 += 2.0;
   }
-  std::size_t decide_at = 0;
-  PredictionOutput out;
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    pred.update(frames[i], out);
-    if (out.decided) decide_at = i;
-  }
-  double shift = 0.0;
-  for (auto _ : st) {
-    st.PauseTiming();
-    pred.reset();
-    pred.reset_adaptation();
-    shift += 100.0;
-    for (std::size_t i = 0; i < decide_at; ++i) {
-      TrackerFrame f = frames[i];
-      f.stamp += shift;
-      pred.update(f, out);
-    }
-    TrackerFrame f = frames[decide_at];
-    f.stamp += shift;
-    st.ResumeTiming();
-    pred.update(f, out);
-    benchmark::DoNotOptimize(out.rms);
-  }
+  const std::size_t at =
+      first_frame(pred, frames, [](const auto& o) { return o.decided && o.home_rms > 0.0; });
+  long steps = 0;
+  const PredictionOutput out = time_frame(st, pred, frames, at, steps);
   if (!out.decided || out.home_rms <= 0.0) st.SkipWithError("the timed frame did not fit home");
 }
 BENCHMARK(BM_PredictionFrameGoingHome)->Iterations(3000);
@@ -112,34 +116,9 @@ void BM_PredictionFrameAtRest(benchmark::State& st) {
   const SannModel m = model();
   IntentionPredictor pred(IntentionParams{}, robot, &m);
   const auto frames = movement(robot);
-  std::size_t stop_at = 0;
-  PredictionOutput out;
-  for (std::size_t i = 0; i < frames.size() && stop_at == 0; ++i) {
-    pred.update(frames[i], out);
-    if (out.stopped) stop_at = i;
-  }
-  double shift = 0.0;
+  const std::size_t at = first_frame(pred, frames, [](const auto& o) { return o.stopped; }) + 1;
   long steps = 0;
-  for (auto _ : st) {
-    st.PauseTiming();
-    pred.reset();
-    pred.reset_adaptation();
-    shift += 100.0;
-    for (std::size_t i = 0; i <= stop_at; ++i) {
-      TrackerFrame f = frames[i];
-      f.stamp += shift;
-      pred.update(f, out);
-    }
-    TrackerFrame f = frames[stop_at + 1];
-    f.stamp += shift;
-    const long before = pred.adaptations();
-    st.ResumeTiming();
-    pred.update(f, out);
-    benchmark::DoNotOptimize(out.rms);
-    st.PauseTiming();
-    steps = pred.adaptations() - before;
-    st.ResumeTiming();
-  }
+  time_frame(st, pred, frames, at, steps);
   if (steps != IntentionParams{}.adaptation.steps_per_frame)
     st.SkipWithError("the timed frame did not apply steps_per_frame deferred steps");
 }
