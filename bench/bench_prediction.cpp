@@ -117,6 +117,10 @@ void BM_PredictionFrameAtRest(benchmark::State& st) {
   IntentionPredictor pred(IntentionParams{}, robot, &m);
   const auto frames = movement(robot);
   const std::size_t at = first_frame(pred, frames, [](const auto& o) { return o.stopped; }) + 1;
+  if (at >= frames.size()) {
+    st.SkipWithError("the movement did not stop before the last frame");
+    return;
+  }
   long steps = 0;
   time_frame(st, pred, frames, at, steps);
   if (steps != IntentionParams{}.adaptation.steps_per_frame)

@@ -561,9 +561,10 @@ std::vector<PlotSpec> fit_plots(const FitPlot& fp, const std::string& what) {
   return out;
 }
 
-/// What adaptation of the output layer could reach on each person's later half at best: the
-/// layer fitted in hindsight to all windows of their first half, by least squares pulled towards
-/// the offline layer with weight 1/f0 (what RLS-PAA with λ1 = 1 holds after the first half).
+/// A reference for the adapted error on each person's later half: the output layer fitted in
+/// hindsight to all windows of their first half, by least squares pulled towards the offline
+/// layer with weight 1/f0 (what RLS-PAA with λ1 = 1 holds after the first half; it then keeps
+/// learning, so it can do better).
 double hindsight_later_half_rmse(const ReachingDataset& d, const prediction::SannModel& model,
                                  const prediction::RlsPaaParams& rls) {
   prediction::RlsPaaParams off = rls;

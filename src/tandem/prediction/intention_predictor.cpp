@@ -95,6 +95,7 @@ void IntentionPredictor::reset_adaptation() noexcept {
   if (sann_) sann_->reset();
   pending_head_ = pending_count_ = pending_ready_ = 0;
   rest_places_.reset();
+  rest_n_ = 0;  // the rest in progress belonged to the person forgotten
 }
 
 void IntentionPredictor::finish_rest() noexcept {
@@ -157,11 +158,9 @@ Status IntentionPredictor::update(const TrackerFrame& frame, PredictionOutput& o
     out = state_;
     return Status::invalid_input;
   }
-  // Deferred adaptation steps, once per frame (not per sample: a frame can bring filled
-  // samples too) and only while the hand rests, so a frame that may decide never pays for them.
-  if (pending_ready_ > 0 && !state_.moving) apply_pending(p_.adaptation.steps_per_frame);
   if (!frame.valid) {
     ++dropped_frames_;  // the gap is bridged (or not) when the hand is seen again
+    apply_pending_at_rest();
     out = state_;
     return Status::ok;
   }
@@ -188,8 +187,16 @@ Status IntentionPredictor::update(const TrackerFrame& frame, PredictionOutput& o
   have_last_ = true;
   last_stamp_ = frame.stamp;
   last_x_ = frame.position;
+  apply_pending_at_rest();
   out = state_;
   return Status::ok;
+}
+
+void IntentionPredictor::apply_pending_at_rest() noexcept {
+  // Once per frame (a frame can bring filled samples too), and only in a frame that ends at rest
+  // and decided nothing, so no frame pays for a decision and for deferred steps.
+  if (pending_ready_ > 0 && !state_.moving && !state_.decided)
+    apply_pending(p_.adaptation.steps_per_frame);
 }
 
 void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutput& out) noexcept {
@@ -218,7 +225,8 @@ void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutpu
     out.onset_time = hist_t_[slot(first_)];
     out.detected_onset_time = hist_t_[slot(std::max(ev.detected_sample, first_))];
     out.rms = out.final_time = out.receding = out.start_distance = 0.0;
-    out.receded = false;
+    out.receded = out.homed = false;
+    out.home_rms = 0.0;
     out.observed = out.predicted = 0;
     for (long j = first_ + N - 1; j <= k - M; ++j) adapt_at(j);  // catch up (table 5.1)
     finish_rest();
@@ -234,7 +242,11 @@ void IntentionPredictor::process_sample(double t, const Vec3& x, PredictionOutpu
     rest_n_ = 0;                      // a new rest begins
   }
   if (!out.moving) {
-    if (rest_n_ == 0) rest_sum_.setZero(), rest_first_ = k, rest_t0_ = t;
+    if (rest_n_ == 0) {
+      rest_sum_.setZero();
+      rest_first_ = k;
+      rest_t0_ = t;
+    }
     rest_sum_ += x;
     ++rest_n_;
   }
@@ -287,7 +299,7 @@ void IntentionPredictor::decide(PredictionOutput& out) noexcept {
     out.receded = true;
   } else {
     out.intention = Intention::other_object;
-    Vec3 home;
+    Vec3 home = Vec3::Zero();
     if (p_.home_rule && rest_places_.home(home) &&
         (fit_xi_ - home).norm() > p_.rest_places.radius) {
       home_target_.set(home);
@@ -295,7 +307,9 @@ void IntentionPredictor::decide(PredictionOutput& out) noexcept {
           fit_minimum_jerk(fit_t_.data(), fit_x_.data(), n, fit_xi_, fit_ti_, home_target_, p_.fit);
       if (h.status != Status::invalid_input) {
         out.home_rms = h.rms;
-        if (h.rms < p_.home_threshold) {
+        // A home near where the tool will be when the hand gets there is no way out of its path.
+        const bool clear = (home - robot_.position(h.final_time)).norm() > p_.home_clearance;
+        if (h.rms < p_.home_threshold && clear) {
           out.intention = Intention::ignore;
           out.homed = true;
         }

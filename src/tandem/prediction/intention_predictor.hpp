@@ -3,8 +3,8 @@
 ///  1. collect the first `observed_points` samples of each sub-movement (segmentation.hpp),
 ///  2. append `predicted_points` S-ANN predictions (sann.hpp; its output layer adapted online
 ///     from the windows inside each movement: after the movement by default, at most
-///     `adaptation.steps_per_frame` steps per frame while the hand rests, so a moving frame
-///     never pays for them; during the movement with between_movements false),
+///     `adaptation.steps_per_frame` steps in a frame that ends at rest and decides nothing, so
+///     no frame pays for both; during the movement with between_movements false),
 ///  3. fit the minimum-jerk t_f with x_f = the robot end-effector at t_f (minimum_jerk.hpp),
 ///  4. RMS norm error < approach_threshold: approaching the robot; > ignore_threshold: ignore
 ///     (retracting, or going far from the robot); otherwise another object (sec. 5.5.4).
@@ -18,7 +18,8 @@
 ///  6. optional, not in the thesis (`home_rule`, docs/prediction.md): an "other object" decision
 ///     becomes "ignore" when the movement is going home: the hand's home, the place it rests
 ///     most, is learnt from the stream (rest_places.hpp), and the minimum-jerk fit of the same
-///     points with x_f = home has an RMS below `home_threshold`. Movements that start at home
+///     points with x_f = home has an RMS below `home_threshold`, and home is more than
+///     `home_clearance` from the end-effector at that fit's t_f. Movements that start at home
 ///     are left alone.
 /// A movement that stops before `observed_points` samples is decided at its stop with what was
 /// seen, if at least `min_points`.
@@ -71,6 +72,9 @@ struct IntentionParams {
   /// home (file comment, step 6).
   bool home_rule = true;
   double home_threshold = 0.10;  ///< m, RMS of the fit with x_f = home below: going home
+  /// m, and home at least this far from the tool at the fit's t_f (a home by the tool is no
+  /// way out of the robot's path)
+  double home_clearance = 0.20;
   RestPlaceParams rest_places;
   SegmentationParams segmentation;
   MinJerkFitParams fit;
@@ -90,6 +94,7 @@ struct IntentionParams {
     v("receding_start_radius", receding_start_radius, Range::non_negative(), "m");
     v("home_rule", home_rule);
     v("home_threshold", home_threshold, Range::positive(), "m");
+    v("home_clearance", home_clearance, Range::non_negative(), "m");
     v.section("rest_places", rest_places);
     v.section("segmentation", segmentation);
     v.section("fit", fit);
@@ -178,6 +183,7 @@ class IntentionPredictor {
   void adapt_window(long j) noexcept;  // the prediction made at sample j, now complete
   void finish_rest() noexcept;         // a movement has started: the rest before it is over
   void apply_pending(int steps) noexcept;
+  void apply_pending_at_rest() noexcept;  // once per frame, at the end of update()
   std::size_t slot(long index) const noexcept {
     return static_cast<std::size_t>(index % static_cast<long>(hist_x_.size()));
   }

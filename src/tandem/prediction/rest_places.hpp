@@ -3,7 +3,8 @@
 /// prior knowledge of the cell; not in the thesis). Rests of at least `min_rest` are grouped by
 /// position: a rest within `radius` of a known place is another visit of it (its centre is the
 /// mean of the visits), otherwise it is a new place. The place with the most visits, once it has
-/// `min_visits`, is the hand's home: the rest position it comes back to. Fixed size, no
+/// `min_visits`, is the hand's home: the rest position it comes back to (ties: the earlier slot;
+/// the stream usually starts with the hand at home, which takes the first). Fixed size, no
 /// allocation.
 
 #include <array>
@@ -30,15 +31,19 @@ class RestPlaces {
  public:
   static constexpr int kPlaces = 8;  ///< places kept; a new one replaces the least visited
 
-  explicit RestPlaces(const RestPlaceParams& p = {}) : p_(p) {}
+  /// Throws ConfigError for invalid parameters.
+  explicit RestPlaces(const RestPlaceParams& p = {});
 
   /// Forgets every place.
   void reset() noexcept { n_ = 0; }
   /// One finished rest: mean position (m) and duration (s). Ignored if shorter than min_rest
-  /// or not finite.
+  /// or not finite. When all places are taken, a new one replaces the least visited (never
+  /// the home).
   void add_rest(const Vec3& mean, double duration) noexcept;
   /// The home (most visited place with at least min_visits) into `out`; false if none yet.
   bool home(Vec3& out) const noexcept;
+  /// Index of the most visited place (the earlier slot on ties), −1 if none.
+  int most_visited() const noexcept;
   int places() const noexcept { return n_; }
   const RestPlaceParams& params() const noexcept { return p_; }
 

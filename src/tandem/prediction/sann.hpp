@@ -86,7 +86,9 @@ struct RlsPaaParams {
   /// predicted with what was learnt from the earlier ones. Measured (docs/prediction.md): the
   /// steps from a movement's own early part made its later predictions worse.
   bool between_movements = true;
-  int steps_per_frame = 4;    ///< deferred steps applied per tracker frame while the hand rests
+  /// Deferred steps applied per tracker frame while the hand rests (each ~6 µs with 64 hidden
+  /// units on the reference machine: keep steps × cost within the frame budget).
+  int steps_per_frame = 4;
   int pending_windows = 150;  ///< deferred steps kept (5 s at 30 Hz); beyond, the oldest go
 
   template <class V>
@@ -97,7 +99,7 @@ struct RlsPaaParams {
     v("initial_gain", initial_gain, Range::positive());
     v("max_gain_trace", max_gain_trace, Range::positive());
     v("between_movements", between_movements);
-    v("steps_per_frame", steps_per_frame, Range::closed(1, 1000));
+    v("steps_per_frame", steps_per_frame, Range::closed(1, 64));
     v("pending_windows", pending_windows, Range::closed(1, 100000));
   }
 };

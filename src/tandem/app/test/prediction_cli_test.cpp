@@ -69,6 +69,8 @@ TEST_F(PredictionCli, DataTrainEvalRoundTrip) {
     EXPECT_LT(err[k].get<double>(), 1.0) << k;
   }
   EXPECT_EQ(err["adaptation_timing"], "between movements");
+  for (const char* k : {"homed_to_ignore", "homed_to_ignore_object", "receded_to_ignore"})
+    EXPECT_TRUE(ev["settings"][0].contains(k)) << k;
   const fs::path folder = ev["folder"].get<std::string>();
   EXPECT_TRUE(fs::exists(dir_ / folder / "summary.json"));
   EXPECT_TRUE(fs::exists(dir_ / folder / "decisions.csv"));
@@ -90,6 +92,8 @@ TEST_F(PredictionCli, DataTrainEvalRoundTrip) {
     EXPECT_NE(it, head.end()) << n;
     return static_cast<std::size_t>(it - head.begin());
   };
+  col("home_rms");
+  col("homed");
   const std::size_t c_set = col("setting"), c_mv = col("movement"), c_int = col("intention"),
                     c_dec = col("decision_time"), c_det = col("detected_onset_time"),
                     c_start = col("t_start"), c_obs = col("observed"),
@@ -136,6 +140,17 @@ TEST_F(PredictionCli, DataTrainEvalRoundTrip) {
                                                  on["receded_to_ignore"].get<long>() -
                                                  on["receded_to_ignore_object"].get<long>());
   EXPECT_EQ(off["misses"], on["misses"]);
+  // The home rule off: nothing homed, and the thesis's adaptation timing on request.
+  r = tandem(
+      "eval-prediction data --model model.sann --settings 20+10 --home-rule false "
+      "--adapt-during-movements --home-threshold 0.05 --json",
+      dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto plain = nlohmann::json::parse(r.out);
+  EXPECT_EQ(plain["settings"][0]["homed_to_ignore"].get<long>(), 0);
+  EXPECT_EQ(plain["sann_prediction_error"]["adaptation_timing"], "during movements");
+  EXPECT_EQ(plain["settings"][0]["misses"], on["misses"]);  // the rule cannot cause misses
+  EXPECT_EQ(tandem("eval-prediction data --model model.sann --home-threshold 0", dir_).code, 2);
   EXPECT_EQ(off["unsafe_continues"].get<long>() + on["receded_to_ignore_object"].get<long>(),
             on["unsafe_continues"].get<long>());
 }

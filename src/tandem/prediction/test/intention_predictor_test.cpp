@@ -201,7 +201,7 @@ Stream tour(const Vec3& home, const std::vector<Vec3>& stops, double T, double r
 TEST(IntentionPredictor, HomeRuleLetsTheRobotGoOnForAMoveBackHome) {
   EllipsePath robot(EllipsePathParams{});
   const Vec3 home(1.05, 0.25, 0.05), a(0.95, -0.35, 0.08), b(0.30, 0.50, 0.15);
-  const Stream s = tour(home, {a, home, a, home, a, b, home, a, home}, 1.0, 1.0);
+  const Stream s = tour(home, {a, home, b, home, a, b, home, a, home}, 1.0, 1.0);
   std::vector<Intention> with, without;
   std::vector<bool> homed;
   for (const bool rule : {true, false}) {
@@ -215,29 +215,47 @@ TEST(IntentionPredictor, HomeRuleLetsTheRobotGoOnForAMoveBackHome) {
       if (rule) homed.push_back(o.homed);
     }
     if (rule) {
-      Vec3 h;
+      Vec3 h = Vec3::Zero();
       ASSERT_TRUE(pred.home(h));
-      EXPECT_LT((h - home).norm(), 0.01);
+      EXPECT_LT((h - home).norm(), 0.001);  // the rest's mean, without the next move's start
     }
   }
-  // Home is known once it has 3 rests: the first rest, and those after moves 1 and 3, counted
-  // when the next move starts; so moves 6 and 8 are the first it can act on.
+  // Rests are counted when the next move starts. Home has 3 of them (the first rest, after
+  // moves 1 and 3) from move 4 on, strictly more than a or b: moves 6 and 8 are the first
+  // moves back home it can act on; moves 1 and 3 go home before it is known.
   const std::vector<bool> back_home{false, true, false, true, false, false, true, false, true};
   for (std::size_t i = 0; i < 9; ++i) {
     SCOPED_TRACE(i);
-    if (!back_home[i]) {
+    if (!back_home[i] || i < 6) {
       EXPECT_EQ(with[i], without[i]);
       EXPECT_FALSE(homed[i]);
-      continue;
     }
+    if (!back_home[i]) continue;
     EXPECT_EQ(without[i], Intention::other_object);  // the thesis's rule: a false alarm
     if (i >= 6) {
       EXPECT_TRUE(homed[i]);
       EXPECT_EQ(with[i], Intention::ignore);
     }
   }
-  EXPECT_EQ(with[0], Intention::other_object);  // home → a object: still pauses
+  EXPECT_EQ(with[0], Intention::other_object);  // home → a: still pauses
   EXPECT_EQ(with[5], Intention::other_object);  // a → b: still pauses
+}
+
+// A home by the robot's path is no way out of it: with a clearance larger than home's distance
+// from the tool (0.4–0.8 m here) a move there is left to the thesis's rule.
+TEST(IntentionPredictor, HomeRuleNeedsAHomeClearOfTheTool) {
+  EllipsePath robot(EllipsePathParams{});
+  const Vec3 home(1.05, 0.25, 0.05), a(0.95, -0.35, 0.08), b(0.30, 0.50, 0.15);
+  const Stream s = tour(home, {a, home, b, home, a, b, home, a, home}, 1.0, 1.0);
+  long homed[2] = {0, 0};
+  for (const double clearance : {0.20, 1.0}) {
+    IntentionParams p = no_network();
+    p.home_clearance = clearance;
+    IntentionPredictor pred(p, robot, nullptr);
+    for (const auto& o : run(pred, s).decisions) homed[clearance < 0.5 ? 0 : 1] += o.homed;
+  }
+  EXPECT_EQ(homed[0], 2);  // moves 6 and 8, as above
+  EXPECT_EQ(homed[1], 0);
 }
 
 TEST(IntentionPredictor, BadFramesAreSkippedAndCounted) {
@@ -319,23 +337,27 @@ TEST(IntentionPredictor, UpdateAllocatesNothingWithTheNetwork) {
   SannModel m;
   m.mlp = Mlp({9, 32, 30}, 3);
   IntentionParams p;
-  IntentionPredictor pred(p, robot, &m);
   const Stream s = reach(
       Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
   PredictionOutput out;
-  int decided = 0;
-  {
-    MallocGuard g;
-    for (const auto& f : s.frames) {
-      pred.update(f, out);
-      decided += out.decided;
+  for (const bool between : {true, false}) {  // ours, and the thesis's timing
+    p.adaptation.between_movements = between;
+    IntentionPredictor pred(p, robot, &m);
+    int decided = 0;
+    {
+      MallocGuard g;
+      for (const auto& f : s.frames) {
+        pred.update(f, out);
+        decided += out.decided;
+      }
+      pred.update({s.frames.back().stamp + 1.0, Vec3::Zero(), true}, out);  // a long gap
+      EXPECT_EQ(g.count(), 0);
     }
-    pred.update({s.frames.back().stamp + 1.0, Vec3::Zero(), true}, out);  // a long gap
-    EXPECT_EQ(g.count(), 0);
+    EXPECT_EQ(decided, 1);
+    EXPECT_EQ(pred.last_fit_size(), 30);
+    EXPECT_GT(pred.adaptations(), 0);
   }
-  EXPECT_EQ(decided, 1);
-  EXPECT_EQ(pred.last_fit_size(), 30);
-  EXPECT_GT(pred.adaptations(), 0);
+  p.adaptation.between_movements = true;
   // Moves back and forth to a learnt home: rest places, the home fit, deferred adaptation.
   const Stream t = tour(Vec3(1.05, 0.25, 0.05),
                         {Vec3(0.95, -0.35, 0.08), Vec3(1.05, 0.25, 0.05), Vec3(0.95, -0.35, 0.08),
@@ -371,7 +393,14 @@ TEST(IntentionPredictor, AdaptsAfterTheMovementByDefaultAndDuringItOnRequest) {
     PredictionOutput out;
     long during = 0, waiting = 0, after_stop = -1;
     for (const auto& f : s.frames) {
+      const long before = pred.adaptations();
       pred.update(f, out);
+      if (between) {  // at most steps_per_frame a frame, and none in a moving or deciding one
+        EXPECT_LE(pred.adaptations() - before, p.adaptation.steps_per_frame);
+        if (out.moving || out.decided) {
+          EXPECT_EQ(pred.adaptations(), before);
+        }
+      }
       if (out.moving) during = pred.adaptations(), waiting = pred.pending_adaptations();
       if (out.stopped) after_stop = 0;
       if (after_stop >= 0 && pred.pending_adaptations() > 0) ++after_stop;
@@ -415,6 +444,40 @@ TEST(IntentionPredictor, AFrameAppliesAtMostStepsPerFrameDeferredSteps) {
   }
   EXPECT_GT(pred.filled_samples(), 0);
   EXPECT_EQ(most, 4);
+}
+
+// Deferred and immediate adaptation apply the same steps in the same order: decided with 12
+// points, before any window of its own is complete, a second movement is predicted by exactly
+// the same network in both modes once the first has been applied in full.
+TEST(IntentionPredictor, DeferredAdaptationAppliesTheSameWindowsAsTheThesisTiming) {
+  EllipsePath robot(EllipsePathParams{});
+  SannModel m;
+  m.mlp = Mlp({9, 16, 30}, 5);
+  const Vec3 home(1.05, 0.25, 0.05), a(0.95, -0.35, 0.08);
+  const Stream s = tour(home, {a, home}, 1.0, 1.0);
+  std::vector<Vec3> fit[2];
+  for (const bool between : {true, false}) {
+    IntentionParams p;
+    p.observed_points = 12;
+    p.adaptation.between_movements = between;
+    p.adaptation.initial_gain = 0.1;  // large enough to change the predictions visibly
+    IntentionPredictor pred(p, robot, &m);
+    const Decisions d = run(pred, s);
+    ASSERT_EQ(d.decisions.size(), 2u);
+    EXPECT_GT(pred.adaptations(), 20);
+    fit[between ? 0 : 1] = pred.last_fit_points();
+  }
+  IntentionParams offline;
+  offline.observed_points = 12;
+  offline.adaptation.enabled = false;
+  IntentionPredictor none(offline, robot, &m);
+  run(none, s);
+  ASSERT_EQ(fit[0].size(), 22u);
+  for (std::size_t i = 0; i < 22; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(fit[0][i], fit[1][i]);
+  }
+  EXPECT_GT((fit[0][21] - none.last_fit_points()[21]).norm(), 1e-6);  // the steps did change it
 }
 
 // More waiting steps than pending_windows: the oldest are dropped and counted, never overrun.
