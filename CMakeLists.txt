@@ -55,15 +55,14 @@ set(TANDEM_PCH_HEADERS <algorithm> <array> <cmath> <cstdint> <filesystem> <funct
                        <Eigen/Dense> <yaml-cpp/yaml.h> <fmt/format.h>)
 # Unity builds (build speed only): each target's sources compiled 8 to a translation unit, so the
 # Eigen kernels they share are instantiated and optimised once. These files define file-local
-# helpers under the same names as a neighbour's (kInf, u(), min_jerk, ...), so they stay alone.
+# helpers under the same names as a neighbour's (u(), kUnitTolerance, kDt, MethodSummary, a test
+# Body), so they stay alone. Shared constants: core/numbers.hpp, core/minimum_jerk_shape.hpp.
 option(TANDEM_UNITY "Unity builds (8 sources per translation unit)" ON)
 set(TANDEM_UNITY_SKIP
-    sim/skeleton_camera.cpp motion/quaternion_dmp.cpp motion/taught_path.cpp
-    motion/test/quaternion_dmp_test.cpp motion/test/trajectory_record_test.cpp
-    interaction/test/tool_identification_test.cpp interaction/test/variable_stiffness_test.cpp
+    motion/quaternion_dmp.cpp motion/taught_path.cpp prediction/test/segmentation_test.cpp
     scheduling/line_simulation.cpp scheduling/milp_scheduler.cpp scheduling/schedule.cpp
-    prediction/test/segmentation_test.cpp safety/qp_solver.cpp safety/test/safety_filter_test.cpp
-    app/schedule_command.cpp app/scheduling_runner.cpp app/guiding_task.cpp motion/test/dmp_test.cpp)
+    interaction/test/tool_identification_test.cpp app/schedule_command.cpp
+    app/scheduling_runner.cpp)
 list(TRANSFORM TANDEM_UNITY_SKIP PREPEND ${PROJECT_SOURCE_DIR}/src/tandem/)
 foreach(f ${TANDEM_UNITY_SKIP})
   if(NOT EXISTS ${f})

@@ -12,10 +12,11 @@
 #include "tandem/app/csv_log.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/progress_bar.hpp"
-#include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/report_html.hpp"
+#include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/run_folder.hpp"
 #include "tandem/app/svg_plot.hpp"
+#include "tandem/core/minimum_jerk_shape.hpp"
 #include "tandem/core/so3.hpp"
 #include "tandem/interaction/coaching_controller.hpp"
 #include "tandem/motion/dmp_obstacle_coupling.hpp"
@@ -37,14 +38,9 @@ namespace {
 using interaction::CoachingPhase;
 using interaction::CoachingReference;
 
-double min_jerk(double u) {
-  u = std::clamp(u, 0.0, 1.0);
-  return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
-}
-
 /// The taught demonstration (coaching_scenario.hpp), at path time t (s).
 Pose demo_pose(const CoachingPathParams& p, const Pose& home, double t) {
-  const double s = min_jerk(t / p.duration);
+  const double s = minimum_jerk_shape(t / p.duration);
   Pose X;
   X.position = home.position + p.goal_offset * s + p.wave * std::sin(2.0 * M_PI * p.waves * s);
   X.orientation = (quat_exp(Vec3(0, 0, p.yaw * s)) * home.orientation).normalized();
@@ -57,20 +53,22 @@ double correction_profile(const CoachingCorrection& c, double t) {
   if (tau <= 0.0) return 0.0;
   if (tau >= 1.0) return c.release_fraction;
   const double r = c.rise_fraction;
-  if (tau < r) return min_jerk(tau / r);
+  if (tau < r) return minimum_jerk_shape(tau / r);
   if (tau < 1.0 - r) return 1.0;
-  return 1.0 - (1.0 - c.release_fraction) * min_jerk((tau - (1.0 - r)) / r);
+  return 1.0 - (1.0 - c.release_fraction) * minimum_jerk_shape((tau - (1.0 - r)) / r);
 }
 
 int basis_for(const motion::SegmentationParams& p, double duration) {
-  return std::clamp(static_cast<int>(std::lround(p.basis_per_second * duration)), p.min_basis, p.max_basis);
+  return std::clamp(static_cast<int>(std::lround(p.basis_per_second * duration)), p.min_basis,
+                    p.max_basis);
 }
 
 /// The nominal path: the pose DMP's rollout at the control period, in scenario time (the path
 /// starts after lead_time; before it the start, after it the goal, both at rest).
 class NominalPath {
  public:
-  NominalPath(motion::PoseTrajectory traj, double lead, double dt) : traj_(std::move(traj)), lead_(lead), dt_(dt) {}
+  NominalPath(motion::PoseTrajectory traj, double lead, double dt)
+      : traj_(std::move(traj)), lead_(lead), dt_(dt) {}
   CoachingReference at(double t) const {
     const double u = (t - lead_) / dt_;
     CoachingReference r;
@@ -90,7 +88,8 @@ class NominalPath {
     r.pose.position = a.position + f * (b.position - a.position);
     r.pose.orientation = quat_slerp(a.orientation, b.orientation, f);
     r.velocity = (1 - f) * traj_.velocity[i].vector() + f * traj_.velocity[i + 1].vector();
-    r.acceleration = (1 - f) * traj_.acceleration[i].vector() + f * traj_.acceleration[i + 1].vector();
+    r.acceleration =
+        (1 - f) * traj_.acceleration[i].vector() + f * traj_.acceleration[i + 1].vector();
     return r;
   }
   Pose pose(double t) const { return at(t).pose; }
@@ -106,7 +105,8 @@ class NominalPath {
 /// central differences, linear in between.
 class JoinedReference {
  public:
-  JoinedReference(std::vector<Pose> poses, double t0, double dt) : p_(std::move(poses)), t0_(t0), dt_(dt) {
+  JoinedReference(std::vector<Pose> poses, double t0, double dt)
+      : p_(std::move(poses)), t0_(t0), dt_(dt) {
     const std::size_t n = p_.size();
     v_.assign(n, Vec6::Zero());
     a_.assign(n, Vec6::Zero());
@@ -143,8 +143,8 @@ class JoinedReference {
 /// The coaching experiment as one cell component at the control rate.
 class CoachingProgram : public sim::CellController {
  public:
-  CoachingProgram(const Scenario& s, const NominalPath& nominal, const Vec3& p_tcp_handle, double period,
-                  CoachingRun& run)
+  CoachingProgram(const Scenario& s, const NominalPath& nominal, const Vec3& p_tcp_handle,
+                  double period, CoachingRun& run)
       : s_(s),
         c_(s.coaching),
         nominal_(nominal),
@@ -156,8 +156,9 @@ class CoachingProgram : public sim::CellController {
                 std::max<std::size_t>(1, s.coaching.corrections.size())),
         history_(static_cast<std::size_t>(std::lround(s.coaching.join_period / period)) + 2) {
     const auto n = static_cast<std::size_t>(s.duration / period) + 16;
-    for (auto* v : {&run_.t, &run_.phase, &run_.force_x, &run_.force_y, &run_.force_z, &run_.stiffness_x,
-                    &run_.stiffness_z, &run_.damping_x, &run_.braking, &run_.tank, &run_.speed, &run_.tank_stored, &run_.tank_drawn})
+    for (auto* v : {&run_.t, &run_.phase, &run_.force_x, &run_.force_y, &run_.force_z,
+                    &run_.stiffness_x, &run_.stiffness_z, &run_.damping_x, &run_.braking,
+                    &run_.tank, &run_.speed, &run_.tank_stored, &run_.tank_drawn})
       v->reserve(n);
     for (auto* v : {&run_.reference, &run_.setpoint, &run_.tcp, &run_.intent}) v->reserve(n);
     record_every_ = std::max(1L, std::lround(1.0 / (s.coaching.record_rate * period)));
@@ -195,7 +196,9 @@ class CoachingProgram : public sim::CellController {
       active_ = now;
       if (now) grasp_handle_ = cell.handle_position() - nominal_.pose(t) * p_tcp_handle_;
     }
-    if (now) intent = nominal_.pose(t) * p_tcp_handle_ + grasp_handle_ + now->offset * correction_profile(*now, t);
+    if (now)
+      intent = nominal_.pose(t) * p_tcp_handle_ + grasp_handle_ +
+               now->offset * correction_profile(*now, t);
     const Vec3 v_intent = have_intent_ ? Vec3((intent - last_intent_) / period_) : Vec3::Zero();
     last_intent_ = intent;
     have_intent_ = true;
@@ -231,7 +234,8 @@ class CoachingProgram : public sim::CellController {
     const bool soft = !(co.stiffness.array() >= nominal_k_.array()).all();
     if (before == CoachingPhase::rejoining && soft && !co.braking) ++unbraked_soft_;
     if (before == CoachingPhase::correcting) {
-      peak_correcting_speed_ = std::max(peak_correcting_speed_, co.admittance.velocity.head<3>().norm());
+      peak_correcting_speed_ =
+          std::max(peak_correcting_speed_, co.admittance.velocity.head<3>().norm());
       if (co.braking) braking_time_ += period_;
     }
     max_intervals_ = std::max(max_intervals_, co.tank.intervals);
@@ -279,7 +283,8 @@ class CoachingProgram : public sim::CellController {
     const auto back = static_cast<std::size_t>(std::lround(dt / period_));
     j.release_prev = history_[(k_ + history_.size() - back) % history_.size()];
     j.corresponding = nominal_.pose(t);
-    for (std::size_t i = 0; i < n; ++i) j.retained.push_back(nominal_.pose(t + dt * static_cast<double>(i)));
+    for (std::size_t i = 0; i < n; ++i)
+      j.retained.push_back(nominal_.pose(t + dt * static_cast<double>(i)));
     motion::PathJoinParams jp = c_.join;
     jp.epsilon = motion::equivalent_epsilon(c_.join.epsilon, c_.join_period_ref, dt);
     j.joined = motion::join_pose_path(j.retained, j.release_prev, j.release, jp);
@@ -292,7 +297,8 @@ class CoachingProgram : public sim::CellController {
     };
     const Vec6 y1 = coords(j.joined[0]), y2 = coords(j.joined[1]);
     const Vec6 cr_n = coords(j.release), cr_n1 = coords(j.release_prev);
-    j.constraint_residual = std::max((y1 - cr_n).cwiseAbs().maxCoeff(), ((cr_n1 - cr_n) - (y1 - y2)).cwiseAbs().maxCoeff());
+    j.constraint_residual = std::max((y1 - cr_n).cwiseAbs().maxCoeff(),
+                                     ((cr_n1 - cr_n) - (y1 - y2)).cwiseAbs().maxCoeff());
     auto gap = [&](std::size_t i) {
       return std::max((j.joined[i].position - j.retained[i].position).norm(),
                       orientation_error(j.retained[i].orientation, j.joined[i].orientation).norm());
@@ -312,7 +318,8 @@ class CoachingProgram : public sim::CellController {
   const motion::TrajectoryRecord& record() const { return record_; }
   const interaction::CoachingController& controller() const { return controller_; }
 
-  int grasps_ = 0, releases_ = 0, rejoins_ = 0, rejoined_soft_ = 0, max_intervals_ = 0, interrupted_ = 0;
+  int grasps_ = 0, releases_ = 0, rejoins_ = 0, rejoined_soft_ = 0, max_intervals_ = 0,
+      interrupted_ = 0;
   long unbraked_soft_ = 0;
   double min_tank_ = std::numeric_limits<double>::infinity();
   double peak_correcting_speed_ = 0, braking_time_ = 0;
@@ -348,7 +355,8 @@ std::vector<Vec3> positions(const motion::PoseTrajectory& tr) {
 }
 
 /// Closest point of the polyline `ref` to p: distance (m) and arc length along `ref` (m).
-std::pair<double, double> project(const std::vector<Vec3>& ref, const std::vector<double>& arc, const Vec3& p) {
+std::pair<double, double> project(const std::vector<Vec3>& ref, const std::vector<double>& arc,
+                                  const Vec3& p) {
   double best = std::numeric_limits<double>::infinity(), s = 0;
   for (std::size_t i = 0; i + 1 < ref.size(); ++i) {
     const Vec3 ab = ref[i + 1] - ref[i];
@@ -363,9 +371,11 @@ std::pair<double, double> project(const std::vector<Vec3>& ref, const std::vecto
 /// Length of the nominal path `reference` along which `path` differs from it by more than
 /// `threshold` (m): the arc length, on the nominal path, of the projections of the stretches of
 /// `path` that are farther than the threshold.
-double changed_length(const std::vector<Vec3>& path, const std::vector<Vec3>& reference, double threshold) {
+double changed_length(const std::vector<Vec3>& path, const std::vector<Vec3>& reference,
+                      double threshold) {
   std::vector<double> arc(reference.size(), 0.0);
-  for (std::size_t i = 1; i < reference.size(); ++i) arc[i] = arc[i - 1] + (reference[i] - reference[i - 1]).norm();
+  for (std::size_t i = 1; i < reference.size(); ++i)
+    arc[i] = arc[i - 1] + (reference[i] - reference[i - 1]).norm();
   double len = 0, s_prev = 0;
   bool prev = false;
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -436,12 +446,14 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
   double correction_size = 0;
   for (const auto& mk : marks) {
     run.correction_samples.emplace_back(mk.first, mk.last);
-    for (std::size_t i = mk.first; i <= mk.last; ++i) correction_size = std::max(correction_size, from_nominal(run.executed[i]));
+    for (std::size_t i = mk.first; i <= mk.last; ++i)
+      correction_size = std::max(correction_size, from_nominal(run.executed[i]));
   }
   std::vector<std::string> failed;
   const double rdt = 1.0 / c.record_rate;
   double fixed_dev = 0, fixed_geo = 0, single_dev = 0, single_geo = 0;
-  double changed_manual = 0, changed_baseline = 0, clear_manual = 0, clear_baseline = 0, clear_nominal = 0;
+  double changed_manual = 0, changed_baseline = 0, clear_manual = 0, clear_baseline = 0,
+         clear_nominal = 0;
   bool replanned = false, compared = false;
   try {
     const motion::SegmentedPath seg(rec, c.segmentation);
@@ -452,7 +464,8 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
       const Pose s2{start.position + c.replan.shift, start.orientation};
       const Pose g2{goal.position + c.replan.shift, goal.orientation};
       const motion::ReplannedPath fixed = seg.replan(s2, g2, rdt);
-      const motion::ReplannedPath single = motion::reencode_single(rec, c.segmentation, s2, g2, rdt);
+      const motion::ReplannedPath single =
+          motion::reencode_single(rec, c.segmentation, s2, g2, rdt);
       run.replanned_fixed = positions(fixed.trajectory);
       run.replanned_single = positions(single.trajectory);
       PolylineDistance geo_fixed(run.replanned_fixed), geo_single(run.replanned_single);
@@ -462,12 +475,16 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
         if (!sg.is_correction) continue;
         for (std::size_t j = sg.first; j <= sg.last; ++j) {
           const Vec3& taught_here = rec.pose(j).position;
-          const auto kf = std::min(fixed.trajectory.size() - 1,
-                                   fixed.segment_begin[static_cast<std::size_t>(i)] +
-                                       static_cast<std::size_t>(std::lround((rec.time(j) - rec.time(sg.first)) / rdt)));
-          const auto ks = std::min(single.trajectory.size() - 1, static_cast<std::size_t>(std::lround((rec.time(j) - t0) / rdt)));
-          fixed_dev = std::max(fixed_dev, (fixed.trajectory.pose[kf].position - taught_here).norm());
-          single_dev = std::max(single_dev, (single.trajectory.pose[ks].position - taught_here).norm());
+          const auto kf = std::min(
+              fixed.trajectory.size() - 1,
+              fixed.segment_begin[static_cast<std::size_t>(i)] +
+                  static_cast<std::size_t>(std::lround((rec.time(j) - rec.time(sg.first)) / rdt)));
+          const auto ks = std::min(single.trajectory.size() - 1,
+                                   static_cast<std::size_t>(std::lround((rec.time(j) - t0) / rdt)));
+          fixed_dev =
+              std::max(fixed_dev, (fixed.trajectory.pose[kf].position - taught_here).norm());
+          single_dev =
+              std::max(single_dev, (single.trajectory.pose[ks].position - taught_here).norm());
           fixed_geo = std::max(fixed_geo, geo_fixed(taught_here));
           single_geo = std::max(single_geo, geo_single(taught_here));
         }
@@ -502,93 +519,162 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
     if (j.reach_time < 0) never_reached = true;
     reach = std::max(reach, j.reach_time);
   }
-  const double rejoin_max = program.rejoin_times_.empty() ? 0.0 : *std::max_element(program.rejoin_times_.begin(), program.rejoin_times_.end());
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const double rejoin_max =
+      program.rejoin_times_.empty()
+          ? 0.0
+          : *std::max_element(program.rejoin_times_.begin(), program.rejoin_times_.end());
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   const auto& nominal_k = c.controller.coaching.stiffness.nominal;
   auto& mv = run.metrics;
   mv = {
       {"corrections", "corrections configured", static_cast<double>(c.corrections.size()), ""},
-      {"grasps_detected", "grasps detected (tracking/rejoining -> correcting)", static_cast<double>(program.grasps_), ""},
-      {"releases_detected", "releases detected (correcting -> rejoining)", static_cast<double>(program.releases_), ""},
-      {"rejoins", "back to tracking at nominal stiffness (rejoining -> tracking)", static_cast<double>(program.rejoins_), ""},
-      {"interrupted_rejoins", "rejoining phases ended by a new grasp (braking damper on)", static_cast<double>(program.interrupted_), ""},
+      {"grasps_detected", "grasps detected (tracking/rejoining -> correcting)",
+       static_cast<double>(program.grasps_), ""},
+      {"releases_detected", "releases detected (correcting -> rejoining)",
+       static_cast<double>(program.releases_), ""},
+      {"rejoins", "back to tracking at nominal stiffness (rejoining -> tracking)",
+       static_cast<double>(program.rejoins_), ""},
+      {"interrupted_rejoins", "rejoining phases ended by a new grasp (braking damper on)",
+       static_cast<double>(program.interrupted_), ""},
       {"min_tank_energy_j", "lowest tank energy over every period", program.min_tank_, "J"},
       {"tank_delta_j", "tank lower bound delta", run.tank_floor, "J"},
-      {"stiffening_intervals_max", "most stiffening intervals after one release (eq. 4.27 steps)", static_cast<double>(program.max_intervals_), ""},
+      {"stiffening_intervals_max", "most stiffening intervals after one release (eq. 4.27 steps)",
+       static_cast<double>(program.max_intervals_), ""},
       {"rejoin_time_max_s", "release to tracking, longest", rejoin_max, "s"},
-      {"unbraked_soft_periods", "rejoining periods below nominal stiffness without the braking damper", static_cast<double>(program.unbraked_soft_), ""},
-      {"peak_correcting_speed", "peak TCP set-point speed while correcting", program.peak_correcting_speed_, "m/s"},
-      {"braking_time_s", "time with the braking damper on while correcting", program.braking_time_, "s"},
-      {"correction_size_mm", "largest distance of the executed path from the nominal one in a correction", 1e3 * correction_size, "mm"},
-      {"join_constraint_residual", "eq. 4.30 constraints on the joined path, largest residual", residual, "m, rad"},
-      {"join_reach_time_max_s", fmt::format("joined path within {:g} mm of the retained path after (longest)", 1e3 * c.join_tolerance), reach, "s"},
-      {"join_final_gap_mm", "joined path to retained path at its end, largest", 1e3 * final_gap, "mm"},
-      {"tracking_tcp_error_max_mm", "TCP to reference while tracking, before anybody touches, max", 1e3 * program.tcp_error_.peak, "mm"},
-      {"tracking_setpoint_error_max_mm", "set-point to reference while tracking, before anybody touches, max", 1e3 * program.setpoint_error_.peak, "mm"},
-      {"after_rejoin_tcp_error_max_mm", "TCP to reference while tracking after the last rejoin, max", 1e3 * program.after_error_.peak, "mm"},
+      {"unbraked_soft_periods",
+       "rejoining periods below nominal stiffness without the braking damper",
+       static_cast<double>(program.unbraked_soft_), ""},
+      {"peak_correcting_speed", "peak TCP set-point speed while correcting",
+       program.peak_correcting_speed_, "m/s"},
+      {"braking_time_s", "time with the braking damper on while correcting", program.braking_time_,
+       "s"},
+      {"correction_size_mm",
+       "largest distance of the executed path from the nominal one in a correction",
+       1e3 * correction_size, "mm"},
+      {"join_constraint_residual", "eq. 4.30 constraints on the joined path, largest residual",
+       residual, "m, rad"},
+      {"join_reach_time_max_s",
+       fmt::format("joined path within {:g} mm of the retained path after (longest)",
+                   1e3 * c.join_tolerance),
+       reach, "s"},
+      {"join_final_gap_mm", "joined path to retained path at its end, largest", 1e3 * final_gap,
+       "mm"},
+      {"tracking_tcp_error_max_mm", "TCP to reference while tracking, before anybody touches, max",
+       1e3 * program.tcp_error_.peak, "mm"},
+      {"tracking_setpoint_error_max_mm",
+       "set-point to reference while tracking, before anybody touches, max",
+       1e3 * program.setpoint_error_.peak, "mm"},
+      {"after_rejoin_tcp_error_max_mm",
+       "TCP to reference while tracking after the last rejoin, max",
+       1e3 * program.after_error_.peak, "mm"},
       {"replan_shift_mm", "start and goal shift", 1e3 * c.replan.shift.norm(), "mm"},
-      {"replan_fixed_deviation_mm", "segmented DMPs: correction segment from where it was taught (same time), max", 1e3 * fixed_dev, "mm"},
-      {"replan_fixed_distance_mm", "segmented DMPs: correction points to the replanned path, max", 1e3 * fixed_geo, "mm"},
-      {"replan_single_deviation_mm", "one DMP re-encoded: correction segment from where it was taught (same time), max", 1e3 * single_dev, "mm"},
-      {"replan_single_distance_mm", "one DMP re-encoded: correction points to the replanned path, max", 1e3 * single_geo, "mm"},
-      {"manual_changed_length_m", fmt::format("manual correction: length of the nominal path changed (> {:g} mm off)", 1e3 * c.obstacle.changed_threshold), changed_manual, "m"},
-      {"baseline_changed_length_m", fmt::format("repulsive coupling term: length of the nominal path changed (> {:g} mm off)", 1e3 * c.obstacle.changed_threshold), changed_baseline, "m"},
-      {"manual_clearance_mm", "manual correction: clearance to the obstacle", 1e3 * clear_manual, "mm"},
-      {"baseline_clearance_mm", "repulsive coupling term: clearance to the obstacle", 1e3 * clear_baseline, "mm"},
-      {"nominal_clearance_mm", "nominal path: clearance to the obstacle", 1e3 * clear_nominal, "mm"},
-      {"fault_events", "controller fault events", static_cast<double>(program.controller().event_count()), ""},
+      {"replan_fixed_deviation_mm",
+       "segmented DMPs: correction segment from where it was taught (same time), max",
+       1e3 * fixed_dev, "mm"},
+      {"replan_fixed_distance_mm", "segmented DMPs: correction points to the replanned path, max",
+       1e3 * fixed_geo, "mm"},
+      {"replan_single_deviation_mm",
+       "one DMP re-encoded: correction segment from where it was taught (same time), max",
+       1e3 * single_dev, "mm"},
+      {"replan_single_distance_mm",
+       "one DMP re-encoded: correction points to the replanned path, max", 1e3 * single_geo, "mm"},
+      {"manual_changed_length_m",
+       fmt::format("manual correction: length of the nominal path changed (> {:g} mm off)",
+                   1e3 * c.obstacle.changed_threshold),
+       changed_manual, "m"},
+      {"baseline_changed_length_m",
+       fmt::format("repulsive coupling term: length of the nominal path changed (> {:g} mm off)",
+                   1e3 * c.obstacle.changed_threshold),
+       changed_baseline, "m"},
+      {"manual_clearance_mm", "manual correction: clearance to the obstacle", 1e3 * clear_manual,
+       "mm"},
+      {"baseline_clearance_mm", "repulsive coupling term: clearance to the obstacle",
+       1e3 * clear_baseline, "mm"},
+      {"nominal_clearance_mm", "nominal path: clearance to the obstacle", 1e3 * clear_nominal,
+       "mm"},
+      {"fault_events", "controller fault events",
+       static_cast<double>(program.controller().event_count()), ""},
       {"sim_time_s", "simulated time", sim_time, "s"},
       {"wall_time_s", "wall-clock time", wall, "s"},
       {"real_time_factor", "real-time factor", sim_time / std::max(wall, 1e-9), "x"},
   };
   if (!replanned)
-    mv.erase(std::remove_if(mv.begin(), mv.end(), [](const MetricValue& v) { return v.key.rfind("replan_", 0) == 0; }), mv.end());
+    mv.erase(std::remove_if(mv.begin(), mv.end(),
+                            [](const MetricValue& v) { return v.key.rfind("replan_", 0) == 0; }),
+             mv.end());
   if (!c.obstacle.enabled)
     mv.erase(std::remove_if(mv.begin(), mv.end(),
-                            [](const MetricValue& v) { return v.key.find("clearance") != std::string::npos || v.key.find("changed_length") != std::string::npos; }),
+                            [](const MetricValue& v) {
+                              return v.key.find("clearance") != std::string::npos ||
+                                     v.key.find("changed_length") != std::string::npos;
+                            }),
              mv.end());
 
   // Checks (acceptance of issue 5).
   const auto n_corr = static_cast<int>(c.corrections.size());
-  if (program.grasps_ != n_corr) failed.push_back(fmt::format("{} grasps detected for {} corrections", program.grasps_, n_corr));
-  if (program.releases_ != n_corr) failed.push_back(fmt::format("{} releases detected for {} corrections", program.releases_, n_corr));
+  if (program.grasps_ != n_corr)
+    failed.push_back(fmt::format("{} grasps detected for {} corrections", program.grasps_, n_corr));
+  if (program.releases_ != n_corr)
+    failed.push_back(
+        fmt::format("{} releases detected for {} corrections", program.releases_, n_corr));
   if (program.min_tank_ < run.tank_floor)
-    failed.push_back(fmt::format("tank energy {:.6f} J below delta {:g} J", program.min_tank_, run.tank_floor));
+    failed.push_back(
+        fmt::format("tank energy {:.6f} J below delta {:g} J", program.min_tank_, run.tank_floor));
   // Stiffness back to nominal after every release, or the braking damper on until it is.
-  if (program.rejoined_soft_ > 0) failed.push_back(fmt::format("{} rejoins below nominal stiffness", program.rejoined_soft_));
+  if (program.rejoined_soft_ > 0)
+    failed.push_back(fmt::format("{} rejoins below nominal stiffness", program.rejoined_soft_));
   if (program.unbraked_soft_ > 0)
-    failed.push_back(fmt::format("{} rejoining periods below nominal stiffness without the braking damper", program.unbraked_soft_));
+    failed.push_back(
+        fmt::format("{} rejoining periods below nominal stiffness without the braking damper",
+                    program.unbraked_soft_));
   // A run may end while the stiffness is still coming back, as long as the braking damper is on.
-  const bool still_braking = program.phase_ == CoachingPhase::rejoining && !run.braking.empty() && run.braking.back() > 0.5 &&
-                             !(program.controller().coaching().stiffness().stiffness().array() >= nominal_k.array()).all();
+  const bool still_braking =
+      program.phase_ == CoachingPhase::rejoining && !run.braking.empty() &&
+      run.braking.back() > 0.5 &&
+      !(program.controller().coaching().stiffness().stiffness().array() >= nominal_k.array()).all();
   if (program.rejoins_ + program.interrupted_ + (still_braking ? 1 : 0) < program.releases_)
-    failed.push_back(fmt::format("{} releases but only {} rejoins at nominal stiffness ({} interrupted by a grasp)", program.releases_,
-                                 program.rejoins_, program.interrupted_));
+    failed.push_back(fmt::format(
+        "{} releases but only {} rejoins at nominal stiffness ({} interrupted by a grasp)",
+        program.releases_, program.rejoins_, program.interrupted_));
   if (static_cast<int>(run.joins.size()) != program.releases_)
-    failed.push_back(fmt::format("{} joined paths for {} releases", run.joins.size(), program.releases_));
-  if (residual > 1e-9) failed.push_back(fmt::format("joined path constraints (eq. 4.30) met to {:.3g} only (> 1e-9)", residual));
+    failed.push_back(
+        fmt::format("{} joined paths for {} releases", run.joins.size(), program.releases_));
+  if (residual > 1e-9)
+    failed.push_back(
+        fmt::format("joined path constraints (eq. 4.30) met to {:.3g} only (> 1e-9)", residual));
   if (never_reached || final_gap > c.join_tolerance)
-    failed.push_back(fmt::format("a joined path ends {:.3f} mm from the retained path (> {:g} mm)", 1e3 * final_gap, 1e3 * c.join_tolerance));
+    failed.push_back(fmt::format("a joined path ends {:.3f} mm from the retained path (> {:g} mm)",
+                                 1e3 * final_gap, 1e3 * c.join_tolerance));
   if (1e3 * program.tcp_error_.peak > c.max_tracking_error_mm)
-    failed.push_back(fmt::format("tracking error {:.3f} mm > {:g} mm before the first grasp", 1e3 * program.tcp_error_.peak, c.max_tracking_error_mm));
+    failed.push_back(fmt::format("tracking error {:.3f} mm > {:g} mm before the first grasp",
+                                 1e3 * program.tcp_error_.peak, c.max_tracking_error_mm));
   if (program.controller().event_count() > 0) {
     const auto& cc = program.controller();
     std::string kinds;
     for (std::size_t i = 0; i < cc.stored_events() && i < 5; ++i)
-      kinds += fmt::format("{}{} at {:.3f} s", i ? ", " : "", interaction::to_string(cc.event(i).event), cc.event(i).time);
+      kinds += fmt::format("{}{} at {:.3f} s", i ? ", " : "",
+                           interaction::to_string(cc.event(i).event), cc.event(i).time);
     failed.push_back(fmt::format("{} controller fault events ({})", cc.event_count(), kinds));
   }
   if (replanned) {
     if (1e3 * fixed_dev > c.replan.max_fixed_deviation_mm)
-      failed.push_back(fmt::format("segmented replan moves the correction by {:.3f} mm (> {:g} mm)", 1e3 * fixed_dev, c.replan.max_fixed_deviation_mm));
+      failed.push_back(fmt::format("segmented replan moves the correction by {:.3f} mm (> {:g} mm)",
+                                   1e3 * fixed_dev, c.replan.max_fixed_deviation_mm));
     if (single_dev < c.replan.min_single_fraction * c.replan.shift.norm())
-      failed.push_back(fmt::format("single re-encoding moves the correction by {:.1f} mm only (< {:g} x the {:.0f} mm shift)", 1e3 * single_dev,
-                                   c.replan.min_single_fraction, 1e3 * c.replan.shift.norm()));
+      failed.push_back(
+          fmt::format("single re-encoding moves the correction by {:.1f} mm only (< {:g} x the "
+                      "{:.0f} mm shift)",
+                      1e3 * single_dev, c.replan.min_single_fraction, 1e3 * c.replan.shift.norm()));
   }
   if (compared) {
     if (!(changed_baseline > changed_manual))
-      failed.push_back(fmt::format("the repulsive term changes {:.3f} m of path, the manual correction {:.3f} m: not longer", changed_baseline, changed_manual));
-    if (clear_manual <= 0) failed.push_back(fmt::format("the corrected path hits the obstacle (clearance {:.1f} mm)", 1e3 * clear_manual));
+      failed.push_back(fmt::format(
+          "the repulsive term changes {:.3f} m of path, the manual correction {:.3f} m: not longer",
+          changed_baseline, changed_manual));
+    if (clear_manual <= 0)
+      failed.push_back(fmt::format("the corrected path hits the obstacle (clearance {:.1f} mm)",
+                                   1e3 * clear_manual));
   }
   run.failed_checks = failed;
   return run;
@@ -603,7 +689,9 @@ std::vector<double> coord(const std::vector<Vec3>& p, int axis) {
   return v;
 }
 
-Series path_series(const std::string& label, const std::vector<Vec3>& p, int a, int b) { return {label, coord(p, a), coord(p, b)}; }
+Series path_series(const std::string& label, const std::vector<Vec3>& p, int a, int b) {
+  return {label, coord(p, a), coord(p, b)};
+}
 
 Series circle_series(const std::string& label, const Vec3& o, double r, int a, int b) {
   Series s{label, {}, {}};
@@ -618,7 +706,9 @@ Series circle_series(const std::string& label, const Vec3& o, double r, int a, i
 Series marker(const std::string& label, const Vec3& p, int a, int b, double size) {
   // A small cross: the plots draw lines, so a point is drawn as two short strokes.
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  return {label, {p[a] - size, p[a] + size, nan, p[a], p[a]}, {p[b], p[b], nan, p[b] - size, p[b] + size}};
+  return {label,
+          {p[a] - size, p[a] + size, nan, p[a], p[a]},
+          {p[b], p[b], nan, p[b] - size, p[b] + size}};
 }
 
 /// The world axis (other than `a`) along which `v` is largest.
@@ -655,21 +745,43 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
   r.folder = make_run_folder(o.runs_root, s.name);
   YAML::Emitter cfg;
   cfg << s.resolved();
-  write_text_file(r.folder / "config.yaml", std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
+  write_text_file(r.folder / "config.yaml",
+                  std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
   write_text_file(r.folder / "summary.json", r.to_json().dump(2) + "\n");
 
   // signals.csv at the scenario's record rate.
-  SignalLog log({"t", "phase", "force_x", "force_y", "force_z", "stiffness_x", "stiffness_z", "damping_x", "braking", "tank_energy",
-                 "speed", "ref_x", "ref_y", "ref_z", "setpoint_x", "setpoint_y", "setpoint_z", "tcp_x", "tcp_y", "tcp_z", "intent_x",
-                 "intent_y", "intent_z"},
-                run.t.size() / 2 + 2);
+  SignalLog log(
+      {"t",           "phase",     "force_x",    "force_y",     "force_z",    "stiffness_x",
+       "stiffness_z", "damping_x", "braking",    "tank_energy", "speed",      "ref_x",
+       "ref_y",       "ref_z",     "setpoint_x", "setpoint_y",  "setpoint_z", "tcp_x",
+       "tcp_y",       "tcp_z",     "intent_x",   "intent_y",    "intent_z"},
+      run.t.size() / 2 + 2);
   const long every = std::max(1L, std::lround(s.controller_rate / s.record_rate));
   for (std::size_t i = 0; i < run.t.size(); i += static_cast<std::size_t>(every)) {
     log.new_row();
-    const double row[] = {run.t[i], run.phase[i], run.force_x[i], run.force_y[i], run.force_z[i], run.stiffness_x[i], run.stiffness_z[i],
-                          run.damping_x[i], run.braking[i], run.tank[i], run.speed[i], run.reference[i].x(), run.reference[i].y(),
-                          run.reference[i].z(), run.setpoint[i].x(), run.setpoint[i].y(), run.setpoint[i].z(), run.tcp[i].x(),
-                          run.tcp[i].y(), run.tcp[i].z(), run.intent[i].x(), run.intent[i].y(), run.intent[i].z()};
+    const double row[] = {run.t[i],
+                          run.phase[i],
+                          run.force_x[i],
+                          run.force_y[i],
+                          run.force_z[i],
+                          run.stiffness_x[i],
+                          run.stiffness_z[i],
+                          run.damping_x[i],
+                          run.braking[i],
+                          run.tank[i],
+                          run.speed[i],
+                          run.reference[i].x(),
+                          run.reference[i].y(),
+                          run.reference[i].z(),
+                          run.setpoint[i].x(),
+                          run.setpoint[i].y(),
+                          run.setpoint[i].z(),
+                          run.tcp[i].x(),
+                          run.tcp[i].y(),
+                          run.tcp[i].z(),
+                          run.intent[i].x(),
+                          run.intent[i].y(),
+                          run.intent[i].z()};
     for (std::size_t k = 0; k < std::size(row); ++k) log.set(k, row[k]);
   }
   log.write_csv(r.folder / "signals.csv");
@@ -683,24 +795,42 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
     }
   const std::vector<double> delta(run.t.size(), run.tank_floor);
   std::vector<std::string> figures;
-  write_svg(r.folder / "coaching_signals.svg",
-            render_svg_stack({{"Contact force (world, about the TCP; dead-banded estimate); shaded: correcting", "time [s]", "force [N]",
-                               {{"Fx", run.t, run.force_x}, {"Fy", run.t, run.force_y}, {"Fz", run.t, run.force_z}}, bands},
-                              {"Stiffness K_d (fig. 4.4)", "time [s]", "stiffness [N/m]",
-                               {{"k_x", run.t, run.stiffness_x}, {"k_z", run.t, run.stiffness_z}}, bands},
-                              {"Damping D + B(t): the braking damper (eq. 4.29, fig. 4.4)", "time [s]", "damping [N s/m]",
-                               {{"d_x", run.t, run.damping_x}}, bands},
-                              {"Energy tank (eq. 4.11, fig. 4.5); never below delta", "time [s]", "energy [J]",
-                               {{"T", run.t, run.tank}, {"delta", run.t, delta}}, bands},
-                              {"Set-point speed and phase (0 tracking, 1 correcting, 2 rejoining)", "time [s]", "[m/s], [-]",
-                               {{"speed", run.t, run.speed}, {"phase", run.t, run.phase}}, bands}}));
+  write_svg(
+      r.folder / "coaching_signals.svg",
+      render_svg_stack(
+          {{"Contact force (world, about the TCP; dead-banded estimate); shaded: correcting",
+            "time [s]",
+            "force [N]",
+            {{"Fx", run.t, run.force_x}, {"Fy", run.t, run.force_y}, {"Fz", run.t, run.force_z}},
+            bands},
+           {"Stiffness K_d (fig. 4.4)",
+            "time [s]",
+            "stiffness [N/m]",
+            {{"k_x", run.t, run.stiffness_x}, {"k_z", run.t, run.stiffness_z}},
+            bands},
+           {"Damping D + B(t): the braking damper (eq. 4.29, fig. 4.4)",
+            "time [s]",
+            "damping [N s/m]",
+            {{"d_x", run.t, run.damping_x}},
+            bands},
+           {"Energy tank (eq. 4.11, fig. 4.5); never below delta",
+            "time [s]",
+            "energy [J]",
+            {{"T", run.t, run.tank}, {"delta", run.t, delta}},
+            bands},
+           {"Set-point speed and phase (0 tracking, 1 correcting, 2 rejoining)",
+            "time [s]",
+            "[m/s], [-]",
+            {{"speed", run.t, run.speed}, {"phase", run.t, run.phase}},
+            bands}}));
   figures.push_back("coaching_signals.svg");
 
   // Fig. 4.6: the joined path of each release against the retained path, in the plane of the
   // path's main direction and the correction's.
   const auto& corrections = s.coaching.corrections;
   const int a = widest_axis(run.nominal, -1);
-  const int b = corrections.empty() ? widest_axis(run.nominal, a) : main_axis(corrections.front().offset, a);
+  const int b =
+      corrections.empty() ? widest_axis(run.nominal, a) : main_axis(corrections.front().offset, a);
   std::vector<PlotSpec> joins;
   for (std::size_t k = 0; k < run.joins.size(); ++k) {
     const auto& j = run.joins[k];
@@ -709,13 +839,19 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
     for (const auto& X : j.joined) opt.push_back(X.position);
     for (const auto& X : j.retained) rtn.push_back(X.position);
     if (k < run.correction_samples.size())
-      for (std::size_t i = run.correction_samples[k].first; i <= run.correction_samples[k].second; ++i) cr.push_back(run.executed[i]);
-    joins.push_back({fmt::format("Correction {}: joined path (eq. 4.30) from the release point (fig. 4.6)", k + 1),
-                     fmt::format("{} [m]", kAxis[a]), fmt::format("{} [m]", kAxis[bk]),
-                     {path_series("correction", cr, a, bk), path_series("joined path", opt, a, bk),
-                      path_series("retained path", rtn, a, bk), marker("release point", j.release.position, a, bk, 0.004),
-                      marker("corresp. point", j.corresponding.position, a, bk, 0.004)},
-                     {}});
+      for (std::size_t i = run.correction_samples[k].first; i <= run.correction_samples[k].second;
+           ++i)
+        cr.push_back(run.executed[i]);
+    joins.push_back(
+        {fmt::format("Correction {}: joined path (eq. 4.30) from the release point (fig. 4.6)",
+                     k + 1),
+         fmt::format("{} [m]", kAxis[a]),
+         fmt::format("{} [m]", kAxis[bk]),
+         {path_series("correction", cr, a, bk), path_series("joined path", opt, a, bk),
+          path_series("retained path", rtn, a, bk),
+          marker("release point", j.release.position, a, bk, 0.004),
+          marker("corresp. point", j.corresponding.position, a, bk, 0.004)},
+         {}});
   }
   if (!joins.empty()) {
     write_svg(r.folder / "join.svg", render_svg_stack(joins));
@@ -724,11 +860,17 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
   // Fig. 4.7: initial vs modified path, in two projections.
   std::vector<PlotSpec> paths;
   for (int other : {b, 3 - a - b}) {
-    std::vector<Series> ser = {path_series("taught", run.nominal, a, other), path_series("executed", run.executed, a, other)};
+    std::vector<Series> ser = {path_series("taught", run.nominal, a, other),
+                               path_series("executed", run.executed, a, other)};
     if (!run.corrected.empty()) ser.push_back(path_series("re-encoded", run.corrected, a, other));
-    if (run.obstacle_radius > 0) ser.push_back(circle_series("obstacle", run.obstacle, run.obstacle_radius, a, other));
-    paths.push_back({fmt::format("Taught and modified path, world {}-{} (fig. 4.7)", kAxis[a], kAxis[other]), fmt::format("{} [m]", kAxis[a]),
-                     fmt::format("{} [m]", kAxis[other]), ser, {}});
+    if (run.obstacle_radius > 0)
+      ser.push_back(circle_series("obstacle", run.obstacle, run.obstacle_radius, a, other));
+    paths.push_back(
+        {fmt::format("Taught and modified path, world {}-{} (fig. 4.7)", kAxis[a], kAxis[other]),
+         fmt::format("{} [m]", kAxis[a]),
+         fmt::format("{} [m]", kAxis[other]),
+         ser,
+         {}});
   }
   write_svg(r.folder / "paths.svg", render_svg_stack(paths));
   figures.push_back("paths.svg");
@@ -737,21 +879,30 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
     std::vector<Series> ser = {path_series("corrected path", run.corrected, a, b),
                                path_series("segmented DMPs", run.replanned_fixed, a, b),
                                path_series("one DMP", run.replanned_single, a, b)};
-    if (run.obstacle_radius > 0) ser.push_back(circle_series("obstacle", run.obstacle, run.obstacle_radius, a, b));
+    if (run.obstacle_radius > 0)
+      ser.push_back(circle_series("obstacle", run.obstacle, run.obstacle_radius, a, b));
     write_svg(r.folder / "replan.svg",
-              render_svg_plot({fmt::format("New start and goal (fig. 4.8), world {}-{}", kAxis[a], kAxis[b]),
-                               fmt::format("{} [m]", kAxis[a]), fmt::format("{} [m]", kAxis[b]), ser, {}}));
+              render_svg_plot(
+                  {fmt::format("New start and goal (fig. 4.8), world {}-{}", kAxis[a], kAxis[b]),
+                   fmt::format("{} [m]", kAxis[a]),
+                   fmt::format("{} [m]", kAxis[b]),
+                   ser,
+                   {}}));
     figures.push_back("replan.svg");
   }
   // Fig. 4.9: manual correction vs repulsive coupling term.
   if (!run.baseline.empty()) {
-    write_svg(r.folder / "baseline.svg",
-              render_svg_plot({fmt::format("Manual correction vs repulsive term (fig. 4.9), world {}-{}", kAxis[a], kAxis[b]),
-                               fmt::format("{} [m]", kAxis[a]), fmt::format("{} [m]", kAxis[b]),
-                               {path_series("nominal path", run.nominal, a, b), path_series("manual correction", run.corrected, a, b),
-                                path_series("repulsive term", run.baseline, a, b),
-                                circle_series("obstacle", run.obstacle, run.obstacle_radius, a, b)},
-                               {}}));
+    write_svg(
+        r.folder / "baseline.svg",
+        render_svg_plot({fmt::format("Manual correction vs repulsive term (fig. 4.9), world {}-{}",
+                                     kAxis[a], kAxis[b]),
+                         fmt::format("{} [m]", kAxis[a]),
+                         fmt::format("{} [m]", kAxis[b]),
+                         {path_series("nominal path", run.nominal, a, b),
+                          path_series("manual correction", run.corrected, a, b),
+                          path_series("repulsive term", run.baseline, a, b),
+                          circle_series("obstacle", run.obstacle, run.obstacle_radius, a, b)},
+                         {}}));
     figures.push_back("baseline.svg");
   }
   std::vector<Metric> table;
@@ -759,12 +910,16 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
   std::string text = s.description;
   text += r.passed() ? "\n\nAll checks passed." : "\n\nFailed checks:";
   for (const auto& f : r.failed_checks) text += "\n- " + f;
-  write_report_html(r.folder / "report.html",
-                    render_report_html("Tandem run: " + s.name, table,
-                                       {{"Run", text + "\n\nFiles: signals.csv, config.yaml, summary.json.", {}},
-                                        {"Coaching", "As thesis figs. 4.4-4.9: force, stiffness, braking damper, tank; joined paths; taught and "
-                                                     "modified paths; new start and goal; manual correction vs repulsive term.",
-                                         figures}}));
+  write_report_html(
+      r.folder / "report.html",
+      render_report_html(
+          "Tandem run: " + s.name, table,
+          {{"Run", text + "\n\nFiles: signals.csv, config.yaml, summary.json.", {}},
+           {"Coaching",
+            "As thesis figs. 4.4-4.9: force, stiffness, braking damper, tank; joined paths; taught "
+            "and "
+            "modified paths; new start and goal; manual correction vs repulsive term.",
+            figures}}));
   return r;
 }
 

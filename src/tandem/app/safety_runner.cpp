@@ -14,6 +14,7 @@
 #include "tandem/app/run_folder.hpp"
 #include "tandem/app/scene_svg.hpp"
 #include "tandem/app/svg_plot.hpp"
+#include "tandem/core/numbers.hpp"
 #include "tandem/model/capsule_distance.hpp"
 #include "tandem/model/human_body.hpp"
 #include "tandem/sim/cell.hpp"
@@ -22,16 +23,18 @@ namespace tandem::app {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 enum class Method { cbf, ssm, potential_field, none };
 
 const char* method_name(Method m) {
   switch (m) {
-    case Method::cbf: return "cbf";
-    case Method::ssm: return "ssm";
-    case Method::potential_field: return "potential_field";
-    case Method::none: break;
+    case Method::cbf:
+      return "cbf";
+    case Method::ssm:
+      return "ssm";
+    case Method::potential_field:
+      return "potential_field";
+    case Method::none:
+      break;
   }
   return "none";
 }
@@ -47,15 +50,15 @@ Method parse_method(const std::string& m) {
 struct RunStats {
   std::string method;
   int seed = 0;
-  double min_clearance = kInf;     ///< true robot-human surface distance, m
-  double time_below_ds = 0.0;      ///< s with the true clearance below D_s
-  double cycles = 0.0;             ///< path cycles completed (nominal time / cycle time)
-  double deviation_max = 0.0;      ///< executed tip from the nominal path, m
+  double min_clearance = kInf;  ///< true robot-human surface distance, m
+  double time_below_ds = 0.0;   ///< s with the true clearance below D_s
+  double cycles = 0.0;          ///< path cycles completed (nominal time / cycle time)
+  double deviation_max = 0.0;   ///< executed tip from the nominal path, m
   double deviation_rms = 0.0;
-  long infeasible_cycles = 0;      ///< safety-layer cycles in the fallback (QP infeasible)
-  long stop_cycles = 0;            ///< cycles stopping because the human was unknown
-  long constrained_cycles = 0;     ///< cycles with an active barrier (cbf) or a slowed speed (ssm)
-  double fused_error_rms = 0.0;    ///< fused joint positions against the truth, m
+  long infeasible_cycles = 0;    ///< safety-layer cycles in the fallback (QP infeasible)
+  long stop_cycles = 0;          ///< cycles stopping because the human was unknown
+  long constrained_cycles = 0;   ///< cycles with an active barrier (cbf) or a slowed speed (ssm)
+  double fused_error_rms = 0.0;  ///< fused joint positions against the truth, m
   double fused_error_max = 0.0;
   double occluded_error_max = 0.0;  ///< same, while one camera is occluded
   double lost_speed_max = 0.0;      ///< tip speed 0.5 s after both cameras lost the person, m/s
@@ -105,7 +108,8 @@ class SafetyRun final : public sim::CellController {
     stats_.method = method_name(method);
     stats_.seed = seed;
     for (int c = 0; c < 2; ++c) cameras_.emplace_back(camera_params(s, seed, c));
-    fusion_.set_reference_lengths(human_model.bone_length);  // measured at the first visit (sec. 6.4.3)
+    fusion_.set_reference_lengths(
+        human_model.bone_length);  // measured at the first visit (sec. 6.4.3)
     every_ = std::max(1L, std::lround(1.0 / (s.safety.filter.period * 50.0)));  // 50 Hz traces
     frames_.reserve(16);
   }
@@ -144,11 +148,17 @@ class SafetyRun final : public sim::CellController {
     // The larger margin while fewer cameras than configured are alive (from the fusion's camera
     // timeout on, until the next usable frame of the blind one).
     const int cameras = s_.fusion.cameras;
-    const int alive = s_.perfect_tracking ? cameras : static_cast<int>(std::count(fused_.camera_alive.begin(), fused_.camera_alive.begin() + cameras, true));
+    const int alive =
+        s_.perfect_tracking
+            ? cameras
+            : static_cast<int>(std::count(fused_.camera_alive.begin(),
+                                          fused_.camera_alive.begin() + cameras, true));
     const model::HumanModel& seen_model = alive >= cameras ? seen_model_ : seen_model_one_camera_;
-    const bool known = usable(tracking) && usable_body(model::build_human_body(seen_model, seen, &motion, seen_body_));
+    const bool known = usable(tracking) &&
+                       usable_body(model::build_human_body(seen_model, seen, &motion, seen_body_));
     // SSM has its own allowance for the tracking error (Z_d): it sees the body's true radii.
-    if (method_ == Method::ssm) model::build_human_body(human_model_, seen, &motion, ssm_seen_body_);
+    if (method_ == Method::ssm)
+      model::build_human_body(human_model_, seen, &motion, ssm_seen_body_);
     // The reference "none" has no safety layer: it never stops for the person.
     model::build_human_body(human_model_, truth_frame, nullptr, true_body_);
 
@@ -178,13 +188,16 @@ class SafetyRun final : public sim::CellController {
       field_.update(in, field_out_);
       if (field_out_.status == Status::invalid_input) ++stats_.stop_cycles;
       if (field_out_.capsules_in_field > 0) ++stats_.constrained_cycles;
-      q_next = field_out_.q_cmd, qd_next = field_out_.qd_cmd, clearance_est = field_out_.min_clearance;
-      mode_ = field_out_.status == Status::invalid_input ? safety::SafetyMode::stopping : safety::SafetyMode::nominal;
+      q_next = field_out_.q_cmd, qd_next = field_out_.qd_cmd,
+      clearance_est = field_out_.min_clearance;
+      mode_ = field_out_.status == Status::invalid_input ? safety::SafetyMode::stopping
+                                                         : safety::SafetyMode::nominal;
     } else {
       if (method_ == Method::ssm) {
         // SSM judges the robot's speed at the nominal (unscaled) motion: the joint velocity
         // that the path's full-rate velocity needs (damped least squares).
-        const Eigen::Matrix3d JJt = J.topRows<3>() * J.topRows<3>().transpose() + 1e-4 * Eigen::Matrix3d::Identity();
+        const Eigen::Matrix3d JJt =
+            J.topRows<3>() * J.topRows<3>().transpose() + 1e-4 * Eigen::Matrix3d::Identity();
         const JointVec qd_nominal = J.topRows<3>().transpose() * JJt.ldlt().solve(p.velocity);
         ssm_body_.update(q_cmd_, qd_nominal);
         safety::SsmOutput so;
@@ -206,7 +219,8 @@ class SafetyRun final : public sim::CellController {
       filter_.update(in, out_);
       if (out_.mode == safety::SafetyMode::fallback) ++stats_.infeasible_cycles;
       if (out_.mode == safety::SafetyMode::stopping && !known) ++stats_.stop_cycles;
-      if (method_ == Method::cbf && out_.mode == safety::SafetyMode::constrained) ++stats_.constrained_cycles;
+      if (method_ == Method::cbf && out_.mode == safety::SafetyMode::constrained)
+        ++stats_.constrained_cycles;
       q_next = out_.q_cmd, qd_next = out_.qd_cmd, mode_ = out_.mode;
       if (method_ != Method::ssm) clearance_est = out_.min_clearance;
     }
@@ -216,7 +230,8 @@ class SafetyRun final : public sim::CellController {
 
     // Progress: the reference waits for a robot held back (governor) or slowed (SSM).
     const double e = (p.position - X.position).norm();
-    const double governor = std::clamp((s_.governor_stop - e) / (s_.governor_stop - s_.governor_start), 0.0, 1.0);
+    const double governor =
+        std::clamp((s_.governor_stop - e) / (s_.governor_stop - s_.governor_start), 0.0, 1.0);
     rate_ = governor * speed_scale;
     tau_ += rate_ * dt;
 
@@ -226,7 +241,10 @@ class SafetyRun final : public sim::CellController {
     double clearance = kInf;
     for (int k = 0; k < truth_body_.size(); ++k)
       for (const auto& part : true_body_.parts)
-        if (part.usable) clearance = std::min(clearance, model::capsule_distance(truth_body_.capsule(k).capsule, part.capsule).distance);
+        if (part.usable)
+          clearance = std::min(
+              clearance,
+              model::capsule_distance(truth_body_.capsule(k).capsule, part.capsule).distance);
     if (clearance < stats_.min_clearance) {
       stats_.min_clearance = clearance;
       stats_.t_min_clearance = t;
@@ -246,8 +264,10 @@ class SafetyRun final : public sim::CellController {
       if (o.camera >= 0) continue;
       const double timeout = s_.fusion.camera_timeout + 0.05;
       if (t >= o.begin + timeout && t <= o.end && known) ++stats_.unknown_missed;
-      if (t >= o.begin + timeout + 0.5 && t <= o.end) stats_.lost_speed_max = std::max(stats_.lost_speed_max, speed);
-      if (t >= o.begin - 0.5 && t < o.begin) stats_.speed_before_lost = std::max(stats_.speed_before_lost, speed);
+      if (t >= o.begin + timeout + 0.5 && t <= o.end)
+        stats_.lost_speed_max = std::max(stats_.lost_speed_max, speed);
+      if (t >= o.begin - 0.5 && t < o.begin)
+        stats_.speed_before_lost = std::max(stats_.speed_before_lost, speed);
     }
     last_tip_ = tip;
     if (ticks_ % every_ == 1 || every_ == 1) {
@@ -317,8 +337,11 @@ class SafetyRun final : public sim::CellController {
     }
     stats_.fused_error_max = std::max(stats_.fused_error_max, worst);
     if (occluded(t)) stats_.occluded_error_max = std::max(stats_.occluded_error_max, worst);
-    const int hand = model::index(s_.person.right_hand ? model::SkeletonJoint::hand_right : model::SkeletonJoint::hand_left);
-    hand_error_ = fused_.joints[hand].valid ? (fused_.joints[hand].position - truth.position[hand]).norm() : NAN;
+    const int hand = model::index(s_.person.right_hand ? model::SkeletonJoint::hand_right
+                                                       : model::SkeletonJoint::hand_left);
+    hand_error_ = fused_.joints[hand].valid
+                      ? (fused_.joints[hand].position - truth.position[hand]).norm()
+                      : NAN;
   }
 
   static safety::PotentialFieldParams field_params(const SafetyScenario& s) {
@@ -407,8 +430,9 @@ MethodSummary summarise(const std::string& method, const std::vector<RunStats>& 
 }
 
 /// The 3-D view of one run's closest approach.
-std::string closest_approach_svg(const model::Kinematics& kin, const model::HumanModel& human, const RunStats& r,
-                                 const RunTrace& trace, const std::vector<Vec3>& nominal, double ds) {
+std::string closest_approach_svg(const model::Kinematics& kin, const model::HumanModel& human,
+                                 const RunStats& r, const RunTrace& trace,
+                                 const std::vector<Vec3>& nominal, double ds) {
   safety::RobotBody body(kin);
   body.update(r.q_at_min, JointVec::Zero(kin.dof()));
   model::SkeletonFrame f;
@@ -426,14 +450,19 @@ std::string closest_approach_svg(const model::Kinematics& kin, const model::Huma
   // The executed tip path over the last 3 s before the closest approach.
   std::vector<Vec3> executed;
   for (std::size_t i = 0; i < trace.t.size(); ++i)
-    if (trace.t[i] <= r.t_min_clearance && trace.t[i] >= r.t_min_clearance - 3.0) executed.push_back(trace.tip[i]);
+    if (trace.t[i] <= r.t_min_clearance && trace.t[i] >= r.t_min_clearance - 3.0)
+      executed.push_back(trace.tip[i]);
   SceneView view;
   view.azimuth = -1.35;  // from the side (-y): the robot on the left, the person on the right
-  view.title = fmt::format("{}, person {}: closest approach at t = {:.2f} s", r.method, r.seed, r.t_min_clearance);
-  return render_scene_svg(view, caps,
-                          {{nominal, "#555555", "nominal path", 1.5, true}, {executed, "#d55e00", "executed tip, last 3 s", 2.5, false}},
-                          {fmt::format("robot (orange) and person (blue) capsules; clearance {:.1f} mm (D_s = {:.0f} mm)",
-                                       1e3 * r.min_clearance, 1e3 * ds)});
+  view.title = fmt::format("{}, person {}: closest approach at t = {:.2f} s", r.method, r.seed,
+                           r.t_min_clearance);
+  return render_scene_svg(
+      view, caps,
+      {{nominal, "#555555", "nominal path", 1.5, true},
+       {executed, "#d55e00", "executed tip, last 3 s", 2.5, false}},
+      {fmt::format(
+          "robot (orange) and person (blue) capsules; clearance {:.1f} mm (D_s = {:.0f} mm)",
+          1e3 * r.min_clearance, 1e3 * ds)});
 }
 
 }  // namespace
@@ -441,24 +470,32 @@ std::string closest_approach_svg(const model::Kinematics& kin, const model::Huma
 RunResult run_safety(const Scenario& s, const RunOptions& o) {
   const SafetyScenario& sc = s.safety;
   const model::RobotDescription& robot = s.robot_description;
-  const Pose X_flange_tcp = robot.flange_to_tool_mount() * (s.tool_description ? s.tool_description->tcp : Pose());
+  const Pose X_flange_tcp =
+      robot.flange_to_tool_mount() * (s.tool_description ? s.tool_description->tcp : Pose());
   const model::Kinematics kin(robot, X_flange_tcp);
   const model::HumanModel human = model::load_human(model::find_human_file(sc.human));
   model::HumanModel seen_human = human;  // what the safety layer assumes: radii + tracking margin
   for (double& r : seen_human.radius) r += sc.perfect_tracking ? 0.0 : sc.tracking_margin;
   model::HumanModel seen_human_one_camera = human;
-  for (double& r : seen_human_one_camera.radius) r += sc.perfect_tracking ? 0.0 : std::max(sc.tracking_margin, sc.single_camera_margin);
+  for (double& r : seen_human_one_camera.radius)
+    r += sc.perfect_tracking ? 0.0 : std::max(sc.tracking_margin, sc.single_camera_margin);
   const PickPlacePath path(sc.path);
   // Start above the pick point with the home orientation turned about the base's z axis
   // towards it (a gripper pointing down for the UR5), from the home posture turned likewise.
   const Pose X_home = kin.fk(robot.home);
-  const double turn = std::atan2(path.start().y(), path.start().x()) - std::atan2(X_home.position.y(), X_home.position.x());
+  const double turn = std::atan2(path.start().y(), path.start().x()) -
+                      std::atan2(X_home.position.y(), X_home.position.x());
   JointVec q_seed = robot.home;
   q_seed[0] += std::remainder(turn, 2.0 * M_PI);
-  const Pose X_start{path.start(), (Eigen::AngleAxisd(std::remainder(turn, 2.0 * M_PI), Vec3::UnitZ()) * X_home.orientation).normalized()};
+  const Pose X_start{
+      path.start(),
+      (Eigen::AngleAxisd(std::remainder(turn, 2.0 * M_PI), Vec3::UnitZ()) * X_home.orientation)
+          .normalized()};
   const model::IkResult ik = kin.ik(X_start, q_seed);
   if (ik.status != Status::ok)
-    throw ConfigError(s.source_file.string(), "safety.path.pick", fmt::format("[{:.3f}, {:.3f}, {:.3f}]", sc.path.pick.x(), sc.path.pick.y(), sc.path.pick.z()),
+    throw ConfigError(s.source_file.string(), "safety.path.pick",
+                      fmt::format("[{:.3f}, {:.3f}, {:.3f}]", sc.path.pick.x(), sc.path.pick.y(),
+                                  sc.path.pick.z()),
                       "a pick point (plus lift) the robot reaches with its home orientation");
   const std::vector<Vec3> nominal = path.sample(0.01);
 
@@ -474,7 +511,8 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       cp.seed = seed;
       sim::Cell cell(robot, s.tool_description, cp);
       cell.reset(ik.q);
-      SafetyRun run(s, parse_method(name), seed, human, seen_human, seen_human_one_camera, kin, ik.q, X_start);
+      SafetyRun run(s, parse_method(name), seed, human, seen_human, seen_human_one_camera, kin,
+                    ik.q, X_start);
       cell.add_controller(run);
       cell.run_for(s.duration);
       stats.push_back(run.finish());
@@ -491,25 +529,47 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   for (const auto& name : sc.methods) summaries.push_back(summarise(name, stats));
   for (const auto& m : summaries) {
     const std::string& n = m.method;
-    r.metrics.push_back({n + "_min_clearance_mm", n + ": smallest robot-person clearance (all runs)", 1e3 * m.min_clearance, "mm"});
-    r.metrics.push_back({n + "_min_clearance_feasible_mm", n + ": smallest clearance in runs without infeasible cycles",
+    r.metrics.push_back({n + "_min_clearance_mm",
+                         n + ": smallest robot-person clearance (all runs)", 1e3 * m.min_clearance,
+                         "mm"});
+    r.metrics.push_back({n + "_min_clearance_feasible_mm",
+                         n + ": smallest clearance in runs without infeasible cycles",
                          m.feasible_runs > 0 ? 1e3 * m.min_clearance_feasible : NAN, "mm"});
-    r.metrics.push_back({n + "_time_below_ds_s", n + ": time below D_s per run, mean", m.time_below_ds, "s"});
-    r.metrics.push_back({n + "_cycles", n + ": path progress per run (nominal time / cycle time), mean", m.cycles, ""});
-    r.metrics.push_back({n + "_deviation_max_mm", n + ": largest tip deviation from the nominal path, mean", 1e3 * m.deviation_max, "mm"});
-    r.metrics.push_back({n + "_deviation_rms_mm", n + ": tip deviation from the nominal path, per-run RMS, mean", 1e3 * m.deviation_rms, "mm"});
-    r.metrics.push_back({n + "_infeasible_cycles", n + ": infeasible (fallback) cycles, all runs", static_cast<double>(m.infeasible_cycles), ""});
-    r.metrics.push_back({n + "_stop_cycles", n + ": cycles stopped for an unknown person, all runs", static_cast<double>(m.stop_cycles), ""});
-    r.metrics.push_back({n + "_feasible_runs", n + ": runs without infeasible cycles", static_cast<double>(m.feasible_runs), ""});
-    if (n == "ssm") r.metrics.push_back({"ssm_protective_stops", "ssm: red-zone (protective stop) cycles, all runs", static_cast<double>(m.protective_stops), ""});
+    r.metrics.push_back(
+        {n + "_time_below_ds_s", n + ": time below D_s per run, mean", m.time_below_ds, "s"});
+    r.metrics.push_back({n + "_cycles",
+                         n + ": path progress per run (nominal time / cycle time), mean", m.cycles,
+                         ""});
+    r.metrics.push_back({n + "_deviation_max_mm",
+                         n + ": largest tip deviation from the nominal path, mean",
+                         1e3 * m.deviation_max, "mm"});
+    r.metrics.push_back({n + "_deviation_rms_mm",
+                         n + ": tip deviation from the nominal path, per-run RMS, mean",
+                         1e3 * m.deviation_rms, "mm"});
+    r.metrics.push_back({n + "_infeasible_cycles", n + ": infeasible (fallback) cycles, all runs",
+                         static_cast<double>(m.infeasible_cycles), ""});
+    r.metrics.push_back({n + "_stop_cycles", n + ": cycles stopped for an unknown person, all runs",
+                         static_cast<double>(m.stop_cycles), ""});
+    r.metrics.push_back({n + "_feasible_runs", n + ": runs without infeasible cycles",
+                         static_cast<double>(m.feasible_runs), ""});
+    if (n == "ssm")
+      r.metrics.push_back({"ssm_protective_stops",
+                           "ssm: red-zone (protective stop) cycles, all runs",
+                           static_cast<double>(m.protective_stops), ""});
   }
   if (!sc.perfect_tracking) {
     double rms = 0.0, worst = 0.0, occl = 0.0;
-    for (const auto& st : stats) rms += st.fused_error_rms / static_cast<double>(stats.size()), worst = std::max(worst, st.fused_error_max),
-                                 occl = std::max(occl, st.occluded_error_max);
-    r.metrics.push_back({"fused_error_rms_mm", "fused joint positions vs truth, RMS", 1e3 * rms, "mm"});
-    r.metrics.push_back({"fused_error_max_mm", "fused joint positions vs truth, max", 1e3 * worst, "mm"});
-    if (!sc.occlusions.empty()) r.metrics.push_back({"occluded_error_max_mm", "fused error while a camera (or both) is occluded, max", 1e3 * occl, "mm"});
+    for (const auto& st : stats)
+      rms += st.fused_error_rms / static_cast<double>(stats.size()),
+          worst = std::max(worst, st.fused_error_max), occl = std::max(occl, st.occluded_error_max);
+    r.metrics.push_back(
+        {"fused_error_rms_mm", "fused joint positions vs truth, RMS", 1e3 * rms, "mm"});
+    r.metrics.push_back(
+        {"fused_error_max_mm", "fused joint positions vs truth, max", 1e3 * worst, "mm"});
+    if (!sc.occlusions.empty())
+      r.metrics.push_back({"occluded_error_max_mm",
+                           "fused error while a camera (or both) is occluded, max", 1e3 * occl,
+                           "mm"});
   }
   auto find = [&](const std::string& n) -> const MethodSummary* {
     for (const auto& m : summaries)
@@ -518,15 +578,24 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   };
   const MethodSummary* cbf = find("cbf");
   const MethodSummary* ssm = find("ssm");
-  if (cbf && ssm && ssm->cycles > 0) r.metrics.push_back({"cbf_vs_ssm_progress", "path progress, CBF / SSM", cbf->cycles / ssm->cycles, "x"});
+  if (cbf && ssm && ssm->cycles > 0)
+    r.metrics.push_back(
+        {"cbf_vs_ssm_progress", "path progress, CBF / SSM", cbf->cycles / ssm->cycles, "x"});
   bool both_lost = false;
   for (const auto& oc : sc.occlusions) both_lost |= oc.camera < 0;
   if (both_lost)
-    for (const auto& m : summaries)
-    {
-      r.metrics.push_back({m.method + "_lost_speed_max", m.method + ": tip speed from 0.5 s after the fusion's timeout, both cameras blind, max", m.lost_speed_max, "m/s"});
-      r.metrics.push_back({m.method + "_speed_before_lost", m.method + ": tip speed in the 0.5 s before both cameras go blind, max", m.speed_before_lost, "m/s"});
-      r.metrics.push_back({m.method + "_unknown_missed", m.method + ": cycles blind past the timeout with the person still 'known'", static_cast<double>(m.unknown_missed), ""});
+    for (const auto& m : summaries) {
+      r.metrics.push_back(
+          {m.method + "_lost_speed_max",
+           m.method + ": tip speed from 0.5 s after the fusion's timeout, both cameras blind, max",
+           m.lost_speed_max, "m/s"});
+      r.metrics.push_back({m.method + "_speed_before_lost",
+                           m.method + ": tip speed in the 0.5 s before both cameras go blind, max",
+                           m.speed_before_lost, "m/s"});
+      r.metrics.push_back(
+          {m.method + "_unknown_missed",
+           m.method + ": cycles blind past the timeout with the person still 'known'",
+           static_cast<double>(m.unknown_missed), ""});
     }
 
   // Checks (scenario.checks bounds the ones a person sets; these are the issue's).
@@ -535,38 +604,50 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   // which can barely give way, or an estimate that steps), so that would check nothing: every
   // run, infeasible moments included, must keep D_s - 1 cm (the stronger check).
   if (cbf && cbf->min_clearance < ds - 0.01)
-    r.failed_checks.push_back(fmt::format("cbf: clearance {:.1f} mm < D_s - 10 mm ({} of {} runs without infeasible cycles)",
-                                          1e3 * cbf->min_clearance, cbf->feasible_runs, cbf->runs));
+    r.failed_checks.push_back(fmt::format(
+        "cbf: clearance {:.1f} mm < D_s - 10 mm ({} of {} runs without infeasible cycles)",
+        1e3 * cbf->min_clearance, cbf->feasible_runs, cbf->runs));
   if (cbf && ssm && !(cbf->cycles > ssm->cycles))
-    r.failed_checks.push_back(fmt::format("cbf completes {:.2f} cycles, not more than ssm's {:.2f}", cbf->cycles, ssm->cycles));
+    r.failed_checks.push_back(fmt::format("cbf completes {:.2f} cycles, not more than ssm's {:.2f}",
+                                          cbf->cycles, ssm->cycles));
   if (both_lost)
-    for (const auto& m : summaries)
-    {
+    for (const auto& m : summaries) {
       if (m.lost_speed_max > 0.01)
-        r.failed_checks.push_back(fmt::format("{}: the robot still moves at {:.3f} m/s with the person lost", m.method, m.lost_speed_max));
+        r.failed_checks.push_back(
+            fmt::format("{}: the robot still moves at {:.3f} m/s with the person lost", m.method,
+                        m.lost_speed_max));
       if (m.unknown_missed > 0)
-        r.failed_checks.push_back(fmt::format("{}: {} cycles with both cameras blind but the person still known", m.method, m.unknown_missed));
+        r.failed_checks.push_back(
+            fmt::format("{}: {} cycles with both cameras blind but the person still known",
+                        m.method, m.unknown_missed));
     }
 
   // The run folder.
   r.folder = make_run_folder(o.runs_root, s.name);
   YAML::Emitter cfg;
   cfg << s.resolved();
-  write_text_file(r.folder / "config.yaml", std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
+  write_text_file(r.folder / "config.yaml",
+                  std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
   {
     std::ofstream csv(r.folder / "runs.csv");
-    csv << "method,seed,min_clearance_m,t_min_clearance_s,time_below_ds_s,progress_cycles,deviation_max_m,deviation_rms_m,"
-           "infeasible_cycles,stop_cycles,constrained_cycles,fused_error_rms_m,fused_error_max_m,occluded_error_max_m,lost_speed_max_m_s\n";
+    csv << "method,seed,min_clearance_m,t_min_clearance_s,time_below_ds_s,progress_cycles,"
+           "deviation_max_m,deviation_rms_m,"
+           "infeasible_cycles,stop_cycles,constrained_cycles,fused_error_rms_m,fused_error_max_m,"
+           "occluded_error_max_m,lost_speed_max_m_s\n";
     for (const auto& st : stats)
-      csv << fmt::format("{},{},{:.5f},{:.3f},{:.3f},{:.4f},{:.5f},{:.5f},{},{},{},{:.5f},{:.5f},{:.5f},{:.5f}\n", st.method, st.seed,
-                         st.min_clearance, st.t_min_clearance, st.time_below_ds, st.cycles, st.deviation_max, st.deviation_rms,
-                         st.infeasible_cycles, st.stop_cycles, st.constrained_cycles, st.fused_error_rms, st.fused_error_max,
-                         st.occluded_error_max, st.lost_speed_max);
+      csv << fmt::format(
+          "{},{},{:.5f},{:.3f},{:.3f},{:.4f},{:.5f},{:.5f},{},{},{},{:.5f},{:.5f},{:.5f},{:.5f}\n",
+          st.method, st.seed, st.min_clearance, st.t_min_clearance, st.time_below_ds, st.cycles,
+          st.deviation_max, st.deviation_rms, st.infeasible_cycles, st.stop_cycles,
+          st.constrained_cycles, st.fused_error_rms, st.fused_error_max, st.occluded_error_max,
+          st.lost_speed_max);
   }
   std::vector<Series> clearance, cycles, top, side;
   top.push_back({"nominal", {}, {}});
   side.push_back({"nominal", {}, {}});
-  for (const auto& p : nominal) top[0].x.push_back(p.x()), top[0].y.push_back(p.y()), side[0].x.push_back(p.y()), side[0].y.push_back(p.z());
+  for (const auto& p : nominal)
+    top[0].x.push_back(p.x()), top[0].y.push_back(p.y()), side[0].x.push_back(p.y()),
+        side[0].y.push_back(p.z());
   double t_end = 0.0;
   for (std::size_t i = 0; i < traces.size(); ++i) {
     const RunTrace& tr = traces[i];
@@ -577,16 +658,19 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
     clearance.push_back({n, tr.t, mm});
     cycles.push_back({n, tr.t, tr.cycles});
     Series a{n, {}, {}}, b{n, {}, {}};
-    for (const auto& p : tr.tip) a.x.push_back(p.x()), a.y.push_back(p.y()), b.x.push_back(p.y()), b.y.push_back(p.z());
+    for (const auto& p : tr.tip)
+      a.x.push_back(p.x()), a.y.push_back(p.y()), b.x.push_back(p.y()), b.y.push_back(p.z());
     top.push_back(std::move(a));
     side.push_back(std::move(b));
-    SignalLog log({"t", "clearance_m", "clearance_estimated_m", "rate", "cycles", "mode", "hand_error_m", "tip_x", "tip_y", "tip_z",
-                   "ref_x", "ref_y", "ref_z"},
+    SignalLog log({"t", "clearance_m", "clearance_estimated_m", "rate", "cycles", "mode",
+                   "hand_error_m", "tip_x", "tip_y", "tip_z", "ref_x", "ref_y", "ref_z"},
                   tr.t.size());
     for (std::size_t k = 0; k < tr.t.size(); ++k) {
       log.new_row();
-      const double row[] = {tr.t[k], tr.clearance[k], tr.clearance_est[k], tr.rate[k], tr.cycles[k], tr.mode[k], tr.hand_error[k],
-                            tr.tip[k].x(), tr.tip[k].y(), tr.tip[k].z(), tr.ref[k].x(), tr.ref[k].y(), tr.ref[k].z()};
+      const double row[] = {tr.t[k],       tr.clearance[k], tr.clearance_est[k], tr.rate[k],
+                            tr.cycles[k],  tr.mode[k],      tr.hand_error[k],    tr.tip[k].x(),
+                            tr.tip[k].y(), tr.tip[k].z(),   tr.ref[k].x(),       tr.ref[k].y(),
+                            tr.ref[k].z()};
       for (std::size_t c = 0; c < std::size(row); ++c) log.set(c, row[c]);
     }
     log.write_csv(r.folder / fmt::format("trace-{}.csv", n));
@@ -594,20 +678,31 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   clearance.push_back({"D_s", {0.0, t_end}, {1e3 * ds, 1e3 * ds}});
   std::vector<std::pair<double, double>> occluded;
   for (const auto& oc : sc.occlusions) occluded.push_back({oc.begin, oc.end});
-  write_svg(r.folder / "clearance.svg",
-            render_svg_plot({fmt::format("Robot-person clearance, person {} (capped at 2 m; shaded: camera occluded)", s.cell.seed), "time [s]",
-                             "clearance [mm]", clearance, occluded}));
+  write_svg(
+      r.folder / "clearance.svg",
+      render_svg_plot(
+          {fmt::format("Robot-person clearance, person {} (capped at 2 m; shaded: camera occluded)",
+                       s.cell.seed),
+           "time [s]", "clearance [mm]", clearance, occluded}));
   write_svg(r.folder / "paths.svg",
-            render_svg_stack({{"Tip path, top view (person " + std::to_string(s.cell.seed) + ")", "x [m]", "y [m]", top, {}},
+            render_svg_stack({{"Tip path, top view (person " + std::to_string(s.cell.seed) + ")",
+                               "x [m]",
+                               "y [m]",
+                               top,
+                               {}},
                               {"Tip path, side view", "y [m]", "z [m]", side, {}}}));
-  write_svg(r.folder / "progress.svg", render_svg_plot({"Path progress", "time [s]", "cycles completed", cycles, {}}));
+  write_svg(r.folder / "progress.svg",
+            render_svg_plot({"Path progress", "time [s]", "cycles completed", cycles, {}}));
   std::vector<std::string> images = {"clearance.svg", "paths.svg", "progress.svg"};
   if (!sc.perfect_tracking && !traces.empty()) {
     std::vector<double> mm;
     for (double e : traces[0].hand_error) mm.push_back(1e3 * e);
     write_svg(r.folder / "tracking.svg",
-              render_svg_plot({"Fused reaching-hand position vs truth (" + sc.methods[0] + " run)", "time [s]", "error [mm]",
-                               {{"hand", traces[0].t, mm}}, occluded}));
+              render_svg_plot({"Fused reaching-hand position vs truth (" + sc.methods[0] + " run)",
+                               "time [s]",
+                               "error [mm]",
+                               {{"hand", traces[0].t, mm}},
+                               occluded}));
     images.push_back("tracking.svg");
   }
   for (std::size_t i = 0; i < sc.methods.size(); ++i) {
@@ -621,23 +716,34 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   }
   write_text_file(r.folder / "summary.json", r.to_json().dump(2) + "\n");
 
-  std::string table = fmt::format("{:<16} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>7}\n", "method", "min [mm]", "feas [mm]", "<Ds [s]",
-                                  "cycles", "dev [mm]", "infeasible", "stops");
+  std::string table =
+      fmt::format("{:<16} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>7}\n", "method", "min [mm]",
+                  "feas [mm]", "<Ds [s]", "cycles", "dev [mm]", "infeasible", "stops");
   for (const auto& m : summaries)
-    table += fmt::format("{:<16} {:>9.1f} {:>9.1f} {:>9.2f} {:>8.2f} {:>9.1f} {:>10} {:>7}\n", m.method, 1e3 * m.min_clearance,
-                         1e3 * m.min_clearance_feasible, m.time_below_ds, m.cycles, 1e3 * m.deviation_max, m.infeasible_cycles, m.stop_cycles);
+    table +=
+        fmt::format("{:<16} {:>9.1f} {:>9.1f} {:>9.2f} {:>8.2f} {:>9.1f} {:>10} {:>7}\n", m.method,
+                    1e3 * m.min_clearance, 1e3 * m.min_clearance_feasible, m.time_below_ds,
+                    m.cycles, 1e3 * m.deviation_max, m.infeasible_cycles, m.stop_cycles);
   std::vector<Metric> mt;
   for (const auto& mv : r.metrics) mt.push_back({mv.label, mv.value, mv.unit});
-  std::string text = s.description + fmt::format("\n\n{} methods x {} people (seeds {}..{}), {:g} s each, safety layer at {:g} Hz.",
-                                                 sc.methods.size(), sc.people, s.cell.seed, s.cell.seed + sc.people - 1, s.duration,
-                                                 1.0 / sc.filter.period);
+  std::string text =
+      s.description +
+      fmt::format(
+          "\n\n{} methods x {} people (seeds {}..{}), {:g} s each, safety layer at {:g} Hz.",
+          sc.methods.size(), sc.people, s.cell.seed, s.cell.seed + sc.people - 1, s.duration,
+          1.0 / sc.filter.period);
   text += r.passed() ? "\n\nAll checks passed." : "\n\nFailed checks:";
   for (const auto& f : r.failed_checks) text += "\n- " + f;
-  write_report_html(r.folder / "report.html",
-                    render_report_html("Tandem run: " + s.name, mt,
-                                       {{"Run", text + "\n\nFiles: runs.csv (one row per method and person), trace-<method>.csv, config.yaml, summary.json.", {}},
-                                        {"Comparison (means over people; min and feas are the smallest over runs)", table, {}},
-                                        {"Plots (first person)", "", images}}));
+  write_report_html(
+      r.folder / "report.html",
+      render_report_html(
+          "Tandem run: " + s.name, mt,
+          {{"Run",
+            text + "\n\nFiles: runs.csv (one row per method and person), trace-<method>.csv, "
+                   "config.yaml, summary.json.",
+            {}},
+           {"Comparison (means over people; min and feas are the smallest over runs)", table, {}},
+           {"Plots (first person)", "", images}}));
   return r;
 }
 

@@ -6,12 +6,6 @@
 
 namespace tandem::prediction {
 
-double minimum_jerk_shape(double tau) noexcept {
-  tau = std::clamp(tau, 0.0, 1.0);
-  const double t3 = tau * tau * tau;
-  return t3 * (10.0 + tau * (-15.0 + 6.0 * tau));
-}
-
 Vec3 minimum_jerk_position(const Vec3& x_i, const Vec3& x_f, double t_i, double t_f,
                            double t) noexcept {
   return x_i + (x_f - x_i) * minimum_jerk_shape((t - t_i) / (t_f - t_i));

@@ -9,6 +9,7 @@
 /// at x_f, before t_i at x_i.
 
 #include "tandem/core/config.hpp"
+#include "tandem/core/minimum_jerk_shape.hpp"
 #include "tandem/core/status.hpp"
 #include "tandem/core/types.hpp"
 #include "tandem/prediction/robot_trajectory.hpp"
@@ -16,7 +17,7 @@
 namespace tandem::prediction {
 
 /// Normalised minimum-jerk displacement s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ with τ clamped to [0, 1].
-double minimum_jerk_shape(double tau) noexcept;
+using tandem::minimum_jerk_shape;
 
 /// Minimum-jerk position at time t (eq. 5.5), m. Needs t_f > t_i.
 Vec3 minimum_jerk_position(const Vec3& x_i, const Vec3& x_f, double t_i, double t_f,

@@ -4,12 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "tandem/core/numbers.hpp"
 #include "tandem/model/capsule_distance.hpp"
 
 namespace tandem::safety {
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Below this |x_c - x_h| (m) the normal is undefined and the curvature term 1/rho is capped.
 constexpr double kMinRho = 1e-9;
 }  // namespace

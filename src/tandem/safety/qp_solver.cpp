@@ -1,4 +1,5 @@
 #include "tandem/safety/qp_solver.hpp"
+#include "tandem/core/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +10,6 @@ namespace tandem::safety {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 // Cholesky pivots below this fraction of the largest diagonal entry of H mean "not positive
 // definite" (condition numbers beyond ~1e14 leave no correct digit in the solution).
 constexpr double kPivotTolerance = 1e-14;
@@ -325,7 +325,7 @@ QpResult QpSolver::solve(const Eigen::Ref<const Eigen::MatrixXd>& H,
       ++res.iterations;
       if (!dependent)
         for (int j = 0; j < n; ++j) x_(j) += t * z_(j);
-      if (t2 <= t1) {  // full step: p becomes active
+      if (t2 <= t1) {                            // full step: p becomes active
         if (!add_constraint(n, p_.tolerance)) {  // cannot fail after the test above
           res.status = Status::not_converged;
           return res;

@@ -1,4 +1,6 @@
 #include "tandem/scheduling/line_simulation.hpp"
+#include "tandem/core/minimum_jerk_shape.hpp"
+#include "tandem/core/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -23,12 +25,10 @@ const char* to_string(Method m) noexcept {
 }
 
 namespace {
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = 1e-9;
 std::size_t u(int i) { return static_cast<std::size_t>(i); }
 
 /// Minimum-jerk blend 0..1.
-double min_jerk(double s) { return s * s * s * (10.0 - 15.0 * s + 6.0 * s * s); }
 
 /// A reference hand path: minimum-jerk reaches between seeded waypoints in a 0.6 m box.
 struct HandPath {
@@ -36,7 +36,7 @@ struct HandPath {
   Vec3 at(double s) const {  // s in [0, 1] over the whole task
     const double x = std::clamp(s, 0.0, 1.0) * static_cast<double>(points.size() - 1);
     const auto k = std::min(static_cast<std::size_t>(x), points.size() - 2);
-    return points[k] + (points[k + 1] - points[k]) * min_jerk(x - static_cast<double>(k));
+    return points[k] + (points[k + 1] - points[k]) * minimum_jerk_shape(x - static_cast<double>(k));
   }
 };
 }  // namespace
@@ -357,7 +357,8 @@ CycleMetrics LineSimulation::Impl::run(Method method, std::uint64_t seed) {
   return out;
 }
 
-std::vector<MethodSummary> compare_methods(LineSimulation& sim, int cycles, std::uint64_t first_seed,
+std::vector<MethodSummary> compare_methods(LineSimulation& sim, int cycles,
+                                           std::uint64_t first_seed,
                                            const std::function<void(int, int)>& progress) {
   std::vector<MethodSummary> out;
   const int total = 3 * cycles;
@@ -381,7 +382,8 @@ std::vector<MethodSummary> compare_methods(LineSimulation& sim, int cycles, std:
       if (progress) progress(++done, total);
     }
     const double k = cycles > 0 ? cycles : 1;
-    for (double* v : {&s.cycle_time, &s.robot_idle, &s.human_idle, &s.replans, &s.dispatches}) *v /= k;
+    for (double* v : {&s.cycle_time, &s.robot_idle, &s.human_idle, &s.replans, &s.dispatches})
+      *v /= k;
     s.oe_dtw_end_error = samples ? s.oe_dtw_end_error / static_cast<double>(samples) : 0.0;
     s.nominal_end_error = samples ? s.nominal_end_error / static_cast<double>(samples) : 0.0;
     out.push_back(std::move(s));

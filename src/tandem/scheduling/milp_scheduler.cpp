@@ -1,4 +1,5 @@
 #include "tandem/scheduling/milp_scheduler.hpp"
+#include "tandem/core/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -17,7 +18,6 @@ namespace tandem::scheduling {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 std::size_t u(int i) { return static_cast<std::size_t>(i); }
 
 /// Rows of the MILP as triplets, then one CoinPackedMatrix.

@@ -1,4 +1,5 @@
 #include "tandem/scheduling/schedule.hpp"
+#include "tandem/core/numbers.hpp"
 
 #include <cmath>
 #include <limits>
@@ -8,8 +9,6 @@
 namespace tandem::scheduling {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::size_t u(int i) { return static_cast<std::size_t>(i); }
 

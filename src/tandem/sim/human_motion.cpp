@@ -1,4 +1,5 @@
 #include "tandem/sim/human_motion.hpp"
+#include "tandem/core/numbers.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,6 @@ namespace tandem::sim {
 namespace {
 
 using model::SkeletonJoint;
-constexpr double kPi = 3.14159265358979323846;
 // Index of each bone in model::kBones (the tree is fixed by model/skeleton.hpp).
 constexpr std::size_t kSpine = 0, kNeck = 1, kShoulderL = 2, kUpperArmL = 3, kForearmL = 4,
                       kHandL = 5, kShoulderR = 6, kUpperArmR = 7, kForearmR = 8, kHandR = 9,

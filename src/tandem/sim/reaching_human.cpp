@@ -1,4 +1,5 @@
 #include "tandem/sim/reaching_human.hpp"
+#include "tandem/core/minimum_jerk_shape.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -21,11 +22,6 @@ const char* to_string(ReachTarget t) noexcept {
 
 namespace {
 
-double mj(double tau) {
-  tau = std::clamp(tau, 0.0, 1.0);
-  return tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
-}
-
 Vec3 unit_random(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   Vec3 v(n(rng), n(rng), n(rng));
@@ -43,10 +39,10 @@ struct Segment {
 
   Vec3 at(double t) const {
     const double tau = std::clamp((t - m.t_start) / T1, 0.0, 1.0);
-    const double s = mj(tau + asym * tau * (1.0 - tau));
+    const double s = minimum_jerk_shape(tau + asym * tau * (1.0 - tau));
     const Vec3 primary_to = m.to + aim_error;
     Vec3 x = m.from + (primary_to - m.from) * s + arc * (4.0 * s * (1.0 - s));
-    if (T2 > 0.0) x -= aim_error * mj((t - m.t_start - t2) / T2);
+    if (T2 > 0.0) x -= aim_error * minimum_jerk_shape((t - m.t_start - t2) / T2);
     return x;
   }
 };

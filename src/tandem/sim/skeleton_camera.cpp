@@ -6,14 +6,12 @@
 
 #include <fmt/format.h>
 
+#include "tandem/core/numbers.hpp"
 #include "tandem/core/so3.hpp"
 #include "tandem/sim/human_motion.hpp"
 
 namespace tandem::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 Vec3 random_unit(std::mt19937_64& rng) {
   std::normal_distribution<double> n(0.0, 1.0);

@@ -1,4 +1,5 @@
 #include "tandem/app/svg_plot.hpp"
+#include "tandem/core/numbers.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -23,9 +24,6 @@
 
 namespace tandem::app {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // ---- A small XML well-formedness checker and element extraction (no regex: the point
 // lists are long enough to overflow std::regex's recursion).
@@ -299,8 +297,7 @@ TEST(SvgPlot, IsWellFormedAndEscapesText) {
   const std::string svg = render_svg_plot(spec);
 
   EXPECT_EQ(check_xml(svg), "");
-  EXPECT_NE(svg.find("Force &lt;&amp;&gt; &quot;quoted&quot; &#39;single&#39;"),
-            std::string::npos);
+  EXPECT_NE(svg.find("Force &lt;&amp;&gt; &quot;quoted&quot; &#39;single&#39;"), std::string::npos);
   EXPECT_NE(svg.find("t [s] &lt;b&gt;"), std::string::npos);
   EXPECT_NE(svg.find("F &amp; M [N]"), std::string::npos);
   EXPECT_NE(svg.find("x &lt; y &amp;&amp; z"), std::string::npos);

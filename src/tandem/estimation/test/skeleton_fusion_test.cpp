@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/numbers.hpp"
 #include "tandem/core/so3.hpp"
 #include "tandem/sim/human_motion.hpp"
 #include "tandem/sim/skeleton_camera.hpp"
@@ -19,7 +20,6 @@ namespace tandem::estimation {
 namespace {
 
 using model::SkeletonJoint;
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // ---------------------------------------------------------------------------------------------
 // The filters on their own, against closed-form truths.

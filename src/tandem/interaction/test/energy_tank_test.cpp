@@ -7,12 +7,10 @@
 #include <random>
 
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/numbers.hpp"
 
 namespace tandem::interaction {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Kahan-compensated sum, so the test's own bookkeeping adds no rounding worth 1e-12.
 struct KahanSum {

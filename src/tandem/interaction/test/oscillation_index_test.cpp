@@ -7,11 +7,10 @@
 #include <random>
 
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/numbers.hpp"
 
 namespace tandem::interaction {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 OscillationIndexInput random_input(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> sym(-1.0, 1.0), pos(0.1, 5.0), damp(0.0, 50.0);

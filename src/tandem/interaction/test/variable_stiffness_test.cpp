@@ -7,11 +7,10 @@
 #include <random>
 
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/numbers.hpp"
 
 namespace tandem::interaction {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 Vec6 v6(double a, double b, double c, double d, double e, double f) {
   return (Vec6() << a, b, c, d, e, f).finished();

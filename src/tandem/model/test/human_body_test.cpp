@@ -8,11 +8,10 @@
 
 #include "tandem/core/config.hpp"
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/numbers.hpp"
 
 namespace tandem::model {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 HumanModel default_human() { return load_human(find_human_file("default")); }
 

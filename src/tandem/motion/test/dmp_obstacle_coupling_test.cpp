@@ -9,11 +9,10 @@
 
 #include "tandem/core/config.hpp"
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/minimum_jerk_shape.hpp"
 
 namespace tandem::motion {
 namespace {
-
-double min_jerk(double u) { return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u); }
 
 // Straight 0.6 m reach along x in 2 s (at z = 0.3).
 Dmp straight_reach() {
@@ -21,7 +20,7 @@ Dmp straight_reach() {
   MatX y(501, 3);
   for (int k = 0; k <= 500; ++k) {
     t.push_back(k * 0.004);
-    y.row(k) = Vec3(0.2 + 0.6 * min_jerk(k / 500.0), 0.0, 0.3).transpose();
+    y.row(k) = Vec3(0.2 + 0.6 * minimum_jerk_shape(k / 500.0), 0.0, 0.3).transpose();
   }
   return Dmp(DmpParams{}, t, y);
 }

@@ -9,14 +9,13 @@
 
 #include "tandem/core/config.hpp"
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/minimum_jerk_shape.hpp"
+#include "tandem/core/numbers.hpp"
 
 namespace tandem::motion {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 // Minimum-jerk profile s(u) = 10u³ − 15u⁴ + 6u⁵ on [0, 1].
-double min_jerk(double u) { return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u); }
 
 struct Demo {
   std::vector<double> t;
@@ -32,8 +31,8 @@ Demo reach_demo(double duration = 2.0, double dt = 0.002) {
     const double t = k * dt;
     const double u = t / duration;
     d.t.push_back(t);
-    d.y(k, 0) = 0.1 + 0.4 * min_jerk(u);
-    d.y(k, 1) = -0.2 + 0.1 * min_jerk(u) + 0.05 * std::sin(M_PI * u) * std::sin(M_PI * u);
+    d.y(k, 0) = 0.1 + 0.4 * minimum_jerk_shape(u);
+    d.y(k, 1) = -0.2 + 0.1 * minimum_jerk_shape(u) + 0.05 * std::sin(M_PI * u) * std::sin(M_PI * u);
   }
   return d;
 }

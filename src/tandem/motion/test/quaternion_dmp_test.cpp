@@ -9,12 +9,11 @@
 
 #include "tandem/core/config.hpp"
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/minimum_jerk_shape.hpp"
 #include "tandem/core/so3.hpp"
 
 namespace tandem::motion {
 namespace {
-
-double min_jerk(double u) { return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u); }
 
 double angle_between(const Quat& a, const Quat& b) { return quat_log(a * b.conjugate()).norm(); }
 
@@ -26,7 +25,8 @@ std::vector<Quat> orientation_demo(const std::vector<double>& t, double duration
   for (double tk : t) {
     const double u = tk / duration;
     const double s = std::sin(M_PI * u);
-    const Vec3 r(0.8 * min_jerk(u), 0.4 * s * s, -0.6 * min_jerk(u) * min_jerk(u));
+    const Vec3 r(0.8 * minimum_jerk_shape(u), 0.4 * s * s,
+                 -0.6 * minimum_jerk_shape(u) * minimum_jerk_shape(u));
     q.push_back(quat_exp(r) * q_s);
   }
   return q;
@@ -50,7 +50,8 @@ TEST(QuaternionDmp, FixedAxisRotationEqualsTheScalarDmpOfTheAngle) {
   std::vector<Quat> q;
   for (std::size_t k = 0; k < t.size(); ++k) {
     const double u = t[k] / T;
-    theta(static_cast<Eigen::Index>(k), 0) = 1.2 * min_jerk(u) + 0.2 * std::sin(2.0 * M_PI * u);
+    theta(static_cast<Eigen::Index>(k), 0) =
+        1.2 * minimum_jerk_shape(u) + 0.2 * std::sin(2.0 * M_PI * u);
     q.push_back(quat_exp(theta(static_cast<Eigen::Index>(k), 0) * n) * q_s);
   }
   DmpParams p;
@@ -129,7 +130,8 @@ std::vector<Pose> pose_demo(const std::vector<double>& t, double T) {
   for (std::size_t k = 0; k < t.size(); ++k) {
     const double u = t[k] / T;
     const double s = std::sin(M_PI * u);
-    X[k].position = Vec3(0.5 + 0.3 * min_jerk(u), -0.2 + 0.4 * min_jerk(u), 0.3 + 0.1 * s * s);
+    X[k].position = Vec3(0.5 + 0.3 * minimum_jerk_shape(u), -0.2 + 0.4 * minimum_jerk_shape(u),
+                         0.3 + 0.1 * s * s);
     X[k].orientation = q[k];
   }
   return X;

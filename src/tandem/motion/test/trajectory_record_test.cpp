@@ -9,12 +9,11 @@
 
 #include "tandem/core/config.hpp"
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/minimum_jerk_shape.hpp"
 #include "tandem/core/so3.hpp"
 
 namespace tandem::motion {
 namespace {
-
-double min_jerk(double u) { return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u); }
 
 // A smooth bump on [t0, t1], zero with zero slope at both ends.
 double bump(double t, double t0, double t1) {
@@ -36,8 +35,10 @@ Pose nominal(double t) {
   const double u = t / kDuration;
   Pose X;
   // From rest to rest (replan() starts at rest).
-  X.position = Vec3(0.45 + 0.05 * std::sin(M_PI * min_jerk(u)), -0.3 + 0.6 * min_jerk(u), 0.3);
-  X.orientation = quat_exp(Vec3(0.0, 0.0, 0.4 * min_jerk(u))) * quat_exp(Vec3(M_PI, 0.0, 0.0));
+  X.position = Vec3(0.45 + 0.05 * std::sin(M_PI * minimum_jerk_shape(u)),
+                    -0.3 + 0.6 * minimum_jerk_shape(u), 0.3);
+  X.orientation =
+      quat_exp(Vec3(0.0, 0.0, 0.4 * minimum_jerk_shape(u))) * quat_exp(Vec3(M_PI, 0.0, 0.0));
   return X;
 }
 

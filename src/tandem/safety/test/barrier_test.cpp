@@ -7,13 +7,12 @@
 #include <random>
 
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/numbers.hpp"
 #include "tandem/model/capsule_distance.hpp"
 #include "tandem/model/data_paths.hpp"
 
 namespace tandem::safety {
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// A smooth point trajectory with exact derivatives: p0 + v0 t + ½ a0 t² + A sin(w t + phi).
 struct Traj {

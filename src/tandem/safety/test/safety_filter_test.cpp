@@ -13,6 +13,7 @@
 #include <Eigen/QR>
 
 #include "tandem/core/malloc_guard.hpp"
+#include "tandem/core/numbers.hpp"
 #include "tandem/model/capsule_distance.hpp"
 #include "tandem/model/data_paths.hpp"
 #include "tandem/safety/cartesian_pd.hpp"
@@ -20,7 +21,6 @@
 namespace tandem::safety {
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 using model::SkeletonJoint;
 
 /// A "person" of whom only the left forearm and hand are tracked (the other joints invalid,
@@ -481,7 +481,8 @@ TEST_F(SafetyFilterTest, RelaxedFallbackMovesAwayWithinTheBounds) {
   plain.reset(in.q);
   ArmScript fast;
   const Pose Xf = kin_.fk_link(in.q, 2);
-  const Vec3 top = Xf * robot_.joints[2].capsule->midpoint() + Vec3(0, 0, 0.055 + 0.05 + 0.10 + 0.02);
+  const Vec3 top =
+      Xf * robot_.joints[2].capsule->midpoint() + Vec3(0, 0, 0.055 + 0.05 + 0.10 + 0.02);
   fast.elbow = top + Vec3(0, 0.2, 0);
   fast.wrist = top + Vec3(0, -0.05, 0);
   fast.hand = top + Vec3(0, -0.13, 0);
