@@ -53,28 +53,9 @@ Status CoachingController::update(const CoachingInput& in, CoachingOutput& out) 
   time_ += in.dt;
   const bool q_ok = in.q.size() == q_cmd_.size() && in.q.allFinite();
   const Status sense = sensing_.update(in.q, in.ft, in.ft_valid, in.dt, out.sensing);
-  if (!q_ok) {
-    note(WalkthroughEvent::bad_joint_state);
-    return hold(out, Status::fault);
-  }
-  if (!in.ft_valid) {
-    note(WalkthroughEvent::lost_packet);
-    return hold(out, Status::fault);
-  }
-  if (!in.ft.force.allFinite() || !in.ft.torque.allFinite()) {
-    note(WalkthroughEvent::bad_wrench);
-    return hold(out, Status::fault);
-  }
-  if (out.sensing.estimator_status == Status::fault) {
-    note(WalkthroughEvent::pose_jump);
-    return hold(out, Status::fault);
-  }
-  if (out.sensing.compensation_status == Status::fault) {
-    note(WalkthroughEvent::saturated_wrench);
-    return hold(out, Status::fault);
-  }
-  if (sense != Status::ok) {
-    note(WalkthroughEvent::bad_wrench);
+  WalkthroughEvent fault = WalkthroughEvent::bad_wrench;
+  if (sensing_fault(q_ok, in.ft, in.ft_valid, out.sensing, sense, fault)) {
+    note(fault);
     return hold(out, Status::fault);
   }
   const CoachingAdmittanceInput ci{out.sensing.wrench_tcp_W, in.reference, in.on_retained_path,

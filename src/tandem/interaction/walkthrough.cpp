@@ -85,14 +85,16 @@ Status WalkthroughController::hold(WalkthroughOutput& out, Status s) noexcept {
   return s;
 }
 
-void WalkthroughController::adapt_stability(const WalkthroughInput& in, WalkthroughOutput& out) noexcept {
+void WalkthroughController::adapt_stability(const WalkthroughInput& in,
+                                            WalkthroughOutput& out) noexcept {
   // Measured TCP motion from the estimated sensor-frame motion (rigid body, r = p_T - p_S).
   const auto& sm = out.sensing.sensor;
   const Vec3 r = out.sensing.X_WT.position - out.sensing.X_WS.position;
   const Vec3& w = sm.angular_velocity;
   StabilityInput si;
   si.measured_velocity << sm.velocity + w.cross(r), w;
-  si.measured_acceleration << sm.acceleration + sm.angular_acceleration.cross(r) + w.cross(w.cross(r)),
+  si.measured_acceleration << sm.acceleration + sm.angular_acceleration.cross(r) +
+                                  w.cross(w.cross(r)),
       sm.angular_acceleration;
   // ψ compares with the set-point the robot was asked to follow, i.e. the admittance's state.
   const AdmittanceState& a = admittance_.state();
@@ -112,6 +114,25 @@ void WalkthroughController::adapt_stability(const WalkthroughInput& in, Walkthro
     admittance_.set_inertia_damping(out.stability.inertia, out.stability.damping);
 }
 
+bool sensing_fault(bool q_ok, const Wrench& ft, bool ft_valid, const ContactReading& sensing,
+                   Status sense, WalkthroughEvent& event) noexcept {
+  if (!q_ok)
+    event = WalkthroughEvent::bad_joint_state;
+  else if (!ft_valid)
+    event = WalkthroughEvent::lost_packet;
+  else if (!ft.force.allFinite() || !ft.torque.allFinite())
+    event = WalkthroughEvent::bad_wrench;
+  else if (sensing.estimator_status == Status::fault)
+    event = WalkthroughEvent::pose_jump;
+  else if (sensing.compensation_status == Status::fault)
+    event = WalkthroughEvent::saturated_wrench;
+  else if (sense != Status::ok)
+    event = WalkthroughEvent::bad_wrench;
+  else
+    return false;
+  return true;
+}
+
 Status WalkthroughController::update(const WalkthroughInput& in, WalkthroughOutput& out) noexcept {
   out.trip = interlocks_.trip();
   // A period outside [10 µs, 1 s] is a broken clock, not a control period.
@@ -123,37 +144,18 @@ Status WalkthroughController::update(const WalkthroughInput& in, WalkthroughOutp
   const bool q_ok = in.q.size() == q_cmd_.size() && in.q.allFinite();
   // A bad joint reading is not a measurement: the filter then only predicts.
   const Status sense = sensing_.update(in.q, in.ft, in.ft_valid, in.dt, out.sensing);
-  if (!q_ok) {
-    note(WalkthroughEvent::bad_joint_state);
-    return hold(out, Status::fault);
-  }
-  if (!in.ft_valid) {
-    note(WalkthroughEvent::lost_packet);
-    return hold(out, Status::fault);
-  }
-  if (!in.ft.force.allFinite() || !in.ft.torque.allFinite()) {
-    note(WalkthroughEvent::bad_wrench);
-    return hold(out, Status::fault);
-  }
-  if (out.sensing.estimator_status == Status::fault) {
-    note(WalkthroughEvent::pose_jump);
-    return hold(out, Status::fault);
-  }
-  if (out.sensing.compensation_status == Status::fault) {
-    note(WalkthroughEvent::saturated_wrench);
-    return hold(out, Status::fault);
-  }
-  if (sense != Status::ok) {
-    note(WalkthroughEvent::bad_wrench);
+  WalkthroughEvent fault = WalkthroughEvent::bad_wrench;
+  if (sensing_fault(q_ok, in.ft, in.ft_valid, out.sensing, sense, fault)) {
+    note(fault);
     return hold(out, Status::fault);
   }
 
   const Vec6& F = out.sensing.wrench_tcp_W;
   // TCP speed from the sensor frame's motion: v_T = v_S + w x (p_T - p_S).
   const auto& sm = out.sensing.sensor;
-  const double speed =
-      (sm.velocity + sm.angular_velocity.cross(out.sensing.X_WT.position - out.sensing.X_WS.position))
-          .norm();
+  const double speed = (sm.velocity + sm.angular_velocity.cross(out.sensing.X_WT.position -
+                                                                out.sensing.X_WS.position))
+                           .norm();
   const Status lock =
       interlocks_.check(in.enabling, F.head<3>().norm(), F.tail<3>().norm(), speed, in.dt);
   out.trip = interlocks_.trip();

@@ -61,6 +61,12 @@ enum class WalkthroughEvent : std::uint8_t {
 };
 std::string_view to_string(WalkthroughEvent e) noexcept;
 
+/// The first fault among one period's joint reading (`q_ok`: right size, finite), F/T packet and
+/// contact sensing (`sense`: ContactSensing::update's status), in the order the guiding
+/// controllers (walk-through, coaching) check them; false if there is none.
+bool sensing_fault(bool q_ok, const Wrench& ft, bool ft_valid, const ContactReading& sensing,
+                   Status sense, WalkthroughEvent& event) noexcept;
+
 struct WalkthroughOutput {
   JointVec q_command;  ///< set-points for the drive
   Status status = Status::ok;
@@ -108,7 +114,7 @@ class WalkthroughController {
   StabilityAdaptation stability_;
   motion::JointLimiter limiter_;
   JointVec q_cmd_;
-  JointVec q_prev_;  // last measured q, for the velocity when the input has none
+  JointVec q_prev_;                // last measured q, for the velocity when the input has none
   model::CartesianBounds bounds_;  // eq. 3.1-3.2 at the last configuration where they were defined
   double time_ = 0.0;
   bool interlock_noted_ = false;
