@@ -195,6 +195,19 @@ Stream tour(const Vec3& home, const std::vector<Vec3>& stops, double T, double r
   return s;
 }
 
+/// A small untrained network (9 → 16 → 30): the adaptation tests need its shape, not its skill.
+SannModel small_network() {
+  SannModel m;
+  m.mlp = Mlp({9, 16, 30}, 5);
+  return m;
+}
+
+/// One noisy reach from the rest position for the moving tool (2 s rest, 1.1 s reach, 1 s rest).
+Stream reach_for_the_tool(const EllipsePath& robot) {
+  return reach(
+      Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
+}
+
 // The home rule (ours): a move back to the place the hand rests most, learnt from the stream,
 // lets the robot go on; the thesis's rule pauses it ("another object"). Moves from home to an
 // object, and from an object to another, still pause it.
@@ -337,8 +350,7 @@ TEST(IntentionPredictor, UpdateAllocatesNothingWithTheNetwork) {
   SannModel m;
   m.mlp = Mlp({9, 32, 30}, 3);
   IntentionParams p;
-  const Stream s = reach(
-      Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
+  const Stream s = reach_for_the_tool(robot);
   PredictionOutput out;
   for (const bool between : {true, false}) {  // ours, and the thesis's timing
     p.adaptation.between_movements = between;
@@ -377,14 +389,12 @@ TEST(IntentionPredictor, UpdateAllocatesNothingWithTheNetwork) {
 }
 
 // Default timing (ours): a movement's adaptation steps wait until it has ended, then are applied
-// a few per sample; with between_movements false (the thesis, table 5.1) they are applied as the
+// a few per frame; with between_movements false (the thesis, table 5.1) they are applied as the
 // points arrive, inside the movement. Both apply the same number of steps.
 TEST(IntentionPredictor, AdaptsAfterTheMovementByDefaultAndDuringItOnRequest) {
   EllipsePath robot(EllipsePathParams{});
-  SannModel m;
-  m.mlp = Mlp({9, 16, 30}, 5);
-  const Stream s = reach(
-      Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
+  const SannModel m = small_network();
+  const Stream s = reach_for_the_tool(robot);
   long total[2] = {0, 0};
   for (const bool between : {true, false}) {
     IntentionParams p;
@@ -426,11 +436,9 @@ TEST(IntentionPredictor, AdaptsAfterTheMovementByDefaultAndDuringItOnRequest) {
 // deferred steps: the bound is per frame, which is what the real-time budget is about.
 TEST(IntentionPredictor, AFrameAppliesAtMostStepsPerFrameDeferredSteps) {
   EllipsePath robot(EllipsePathParams{});
-  SannModel m;
-  m.mlp = Mlp({9, 16, 30}, 5);
+  const SannModel m = small_network();
   IntentionPredictor pred(IntentionParams{}, robot, &m);
-  const Stream s = reach(
-      Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
+  const Stream s = reach_for_the_tool(robot);
   PredictionOutput out;
   std::size_t i = 0;
   for (; i < s.frames.size() && !out.stopped; ++i) pred.update(s.frames[i], out);
@@ -451,8 +459,7 @@ TEST(IntentionPredictor, AFrameAppliesAtMostStepsPerFrameDeferredSteps) {
 // the same network in both modes once the first has been applied in full.
 TEST(IntentionPredictor, DeferredAdaptationAppliesTheSameWindowsAsTheThesisTiming) {
   EllipsePath robot(EllipsePathParams{});
-  SannModel m;
-  m.mlp = Mlp({9, 16, 30}, 5);
+  const SannModel m = small_network();
   const Vec3 home(1.05, 0.25, 0.05), a(0.95, -0.35, 0.08);
   const Stream s = tour(home, {a, home}, 1.0, 1.0);
   std::vector<Vec3> fit[2];
@@ -483,13 +490,11 @@ TEST(IntentionPredictor, DeferredAdaptationAppliesTheSameWindowsAsTheThesisTimin
 // More waiting steps than pending_windows: the oldest are dropped and counted, never overrun.
 TEST(IntentionPredictor, DeferredAdaptationKeepsAtMostPendingWindows) {
   EllipsePath robot(EllipsePathParams{});
-  SannModel m;
-  m.mlp = Mlp({9, 16, 30}, 5);
+  const SannModel m = small_network();
   IntentionParams p;
   p.adaptation.pending_windows = 5;
   IntentionPredictor pred(p, robot, &m);
-  const Stream s = reach(
-      Vec3(1.05, 0.25, 0.05), 2.0, 1.1, [&](double t) { return robot.position(t); }, 0.003);
+  const Stream s = reach_for_the_tool(robot);
   PredictionOutput out;
   long most = 0;
   for (const auto& f : s.frames) {
