@@ -5,6 +5,7 @@ name: safety-cameras-lost
 description: "Both cameras lost for 2 s: the robot stops, then resumes; CBF and SSM."
 type: safety
 robot: ur5
+tool: gripper   # the pick-and-place gripper: in the barrier (covering capsules) and the clearance figures
 duration: 8   # ends before the reach (about 8 s): the CBF's reach is safety-pick-place's subject
 controller_rate: 1000
 cell: {seed: 1}

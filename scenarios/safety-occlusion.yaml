@@ -5,6 +5,7 @@ name: safety-occlusion
 description: "Primary camera occluded for 2 s during the reach: fused tracking error and CBF clearance, 3 people."
 type: safety
 robot: ur5
+tool: gripper   # the pick-and-place gripper: in the barrier (covering capsules) and the clearance figures
 duration: 16
 controller_rate: 1000
 cell: {seed: 1}

@@ -4,6 +4,7 @@ name: safety-pick-place-ideal-tracking
 description: "As safety-pick-place with perfect knowledge of the person: the barriers alone."
 type: safety
 robot: ur5
+tool: gripper   # the pick-and-place gripper: in the barrier (covering capsules) and the clearance figures
 duration: 16
 controller_rate: 1000
 cell: {seed: 1}

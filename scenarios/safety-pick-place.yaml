@@ -8,6 +8,7 @@ name: safety-pick-place
 description: "UR5 pick-and-place beside a person who reaches across its path: CBF QP vs SSM vs potential field vs none, 5 people, tracked by two cameras."
 type: safety
 robot: ur5
+tool: gripper   # the pick-and-place gripper: in the barrier (covering capsules) and the clearance figures
 duration: 16
 controller_rate: 1000
 cell: {seed: 1}

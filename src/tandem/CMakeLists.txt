@@ -51,3 +51,15 @@ if(TARGET tandem_app_tests)
   add_dependencies(tandem_app_tests tandem)
   target_compile_definitions(tandem_app_tests PRIVATE TANDEM_BINARY="$<TARGET_FILE:tandem>")
 endif()
+
+# Every shipped safety scenario in full (all its people and its whole duration) through the CLI,
+# under the ctest label "full" (issue 15); `make test` runs all of ctest, so these too. The exit
+# code is the scenario's checks (0 passed, 1 failed). Wall times: docs/safety-barriers.md.
+file(GLOB TANDEM_SAFETY_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/safety-*.yaml)
+foreach(scenario ${TANDEM_SAFETY_SCENARIOS})
+  get_filename_component(stem ${scenario} NAME_WE)
+  add_test(NAME full.${stem}
+           COMMAND tandem run ${scenario} --json --out ${PROJECT_BINARY_DIR}/full-runs
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(full.${stem} PROPERTIES LABELS full TIMEOUT 900)
+endforeach()

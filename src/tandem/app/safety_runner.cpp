@@ -15,9 +15,12 @@
 #include "tandem/app/scene_svg.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/core/numbers.hpp"
+#include "tandem/model/capsule_cover.hpp"
 #include "tandem/model/capsule_distance.hpp"
 #include "tandem/model/human_body.hpp"
+#include "tandem/safety/lost_part_guard.hpp"
 #include "tandem/sim/cell.hpp"
+#include "tandem/sim/mujoco_clearance.hpp"
 
 namespace tandem::app {
 
@@ -65,6 +68,11 @@ struct RunStats {
   double speed_before_lost = 0.0;   ///< tip speed in the 0.5 s before they lose the person, m/s
   long unknown_missed = 0;          ///< cycles both cameras were blind but the person "known"
   long protective_stops = 0;        ///< SSM red-zone cycles
+  double min_hand_clearance = kInf;    ///< true clearance to the reaching hand and forearm, m
+  double min_clearance_mujoco = kInf;  ///< MuJoCo's robot/tool geoms to the true person, m
+  long guarded_cycles = 0;        ///< cycles with a body part guarded by its grown capsule
+  long guard_unknown_cycles = 0;  ///< cycles the guard's growth limit made the person unknown
+  double max_growth = 0.0;        ///< largest growth of a guarded part, m
   double t_min_clearance = 0.0;     ///< s, when the closest approach happened
   JointVec q_at_min;                ///< robot at the closest approach
   std::array<Vec3, model::kSkeletonJoints> human_at_min{};
@@ -73,7 +81,8 @@ struct RunStats {
 
 /// Samples of one run for the plots (decimated).
 struct RunTrace {
-  std::vector<double> t, clearance, clearance_est, rate, cycles, mode, hand_error;
+  std::vector<double> t, clearance, clearance_est, clearance_mujoco, rate, cycles, mode, hand_error,
+      guarded;
   std::vector<Vec3> tip, ref;
 };
 
@@ -83,7 +92,8 @@ class SafetyRun final : public sim::CellController {
  public:
   SafetyRun(const Scenario& s, Method method, int seed, const model::HumanModel& human_model,
             const model::HumanModel& seen_model, const model::HumanModel& seen_model_one_camera,
-            const model::Kinematics& kin, const JointVec& q0, const Pose& X_tip0)
+            const model::Kinematics& kin, const std::vector<safety::RobotCapsuleSpec>& tool,
+            const std::string& cell_mjcf, const JointVec& q0, const Pose& X_tip0)
       : s_(s.safety),
         method_(method),
         kin_(kin),
@@ -93,11 +103,14 @@ class SafetyRun final : public sim::CellController {
         person_(person_params(s, seed)),
         path_(s.safety.path),
         pd_(s.safety.pd),
-        filter_(filter_params(s.safety.filter, method), kin),
-        truth_body_(kin),
-        ssm_body_(kin),
+        filter_(filter_params(s.safety.filter, method), kin, tool),
+        truth_body_(kin, tool),
+        ssm_body_(kin, tool),
         ssm_(s.safety.ssm),
-        field_(field_params(s.safety), kin),
+        field_(field_params(s.safety), kin, tool),
+        guard_(s.safety.lost_part),
+        ssm_guard_(s.safety.lost_part),
+        mujoco_(cell_mjcf, kin.dof(), human_model, s.safety.mujoco_margin),
         fusion_(s.safety.fusion, camera_poses(s, seed)),
         X_tip0_(X_tip0),
         path_distance_(path_.sample(0.005)) {
@@ -129,6 +142,7 @@ class SafetyRun final : public sim::CellController {
       for (int j = 0; j < model::kSkeletonJoints; ++j) {
         motion.velocity[j] = truth_.joints[j].velocity;
         motion.acceleration[j] = truth_.joints[j].acceleration;
+        motion.age[j] = 0.0;
       }
     } else {
       for (auto& cam : cameras_) {
@@ -142,6 +156,7 @@ class SafetyRun final : public sim::CellController {
       for (int j = 0; j < model::kSkeletonJoints; ++j) {
         motion.velocity[j] = fused_.joints[j].velocity;
         motion.acceleration[j] = fused_.joints[j].acceleration;
+        motion.age[j] = fused_.joints[j].age;
       }
       track_error(t, truth_frame);
     }
@@ -154,11 +169,20 @@ class SafetyRun final : public sim::CellController {
             : static_cast<int>(std::count(fused_.camera_alive.begin(),
                                           fused_.camera_alive.begin() + cameras, true));
     const model::HumanModel& seen_model = alive >= cameras ? seen_model_ : seen_model_one_camera_;
-    const bool known = usable(tracking) &&
-                       usable_body(model::build_human_body(seen_model, seen, &motion, seen_body_));
+    // Lost or stale parts keep their last capsule, grown at the worst-case human speed (issue
+    // 15); past the growth limit the person is unknown.
+    const bool built =
+        usable_body(model::build_human_body(seen_model, seen, &motion, seen_raw_));
+    const Status guarded = guard_.update(seen_raw_, t, seen_body_);
+    const bool known = usable(tracking) && built && usable_body(guarded);
+    if (guard_.guarded_parts() > 0) ++stats_.guarded_cycles;
+    if (guarded == Status::fault && usable(tracking) && built) ++stats_.guard_unknown_cycles;
+    stats_.max_growth = std::max(stats_.max_growth, guard_.max_growth());
     // SSM has its own allowance for the tracking error (Z_d): it sees the body's true radii.
-    if (method_ == Method::ssm)
-      model::build_human_body(human_model_, seen, &motion, ssm_seen_body_);
+    if (method_ == Method::ssm) {
+      model::build_human_body(human_model_, seen, &motion, seen_raw_);
+      ssm_guard_.update(seen_raw_, t, ssm_seen_body_);
+    }
     // The reference "none" has no safety layer: it never stops for the person.
     model::build_human_body(human_model_, truth_frame, nullptr, true_body_);
 
@@ -238,13 +262,22 @@ class SafetyRun final : public sim::CellController {
     // Ground truth: measured robot against the true person.
     const JointVec q_true = cell.true_q();
     truth_body_.update(q_true, JointVec::Zero(kin_.dof()));
-    double clearance = kInf;
+    double clearance = kInf, hand_clearance = kInf;
+    const auto hand = static_cast<std::size_t>(
+        model::index(s_.person.right_hand ? model::BodyPart::hand_right : model::BodyPart::hand_left));
     for (int k = 0; k < truth_body_.size(); ++k)
-      for (const auto& part : true_body_.parts)
-        if (part.usable)
-          clearance = std::min(
-              clearance,
-              model::capsule_distance(truth_body_.capsule(k).capsule, part.capsule).distance);
+      for (std::size_t j = 0; j < true_body_.parts.size(); ++j) {
+        const auto& part = true_body_.parts[j];
+        if (!part.usable) continue;
+        const double d =
+            model::capsule_distance(truth_body_.capsule(k).capsule, part.capsule).distance;
+        clearance = std::min(clearance, d);
+        if (j == hand || j + 1 == hand) hand_clearance = std::min(hand_clearance, d);  // + forearm
+      }
+    stats_.min_hand_clearance = std::min(stats_.min_hand_clearance, hand_clearance);
+    // The independent figure: MuJoCo's kinematics and distances, the real tool shapes.
+    const double clearance_mujoco = mujoco_.distance(q_true, truth_frame);
+    stats_.min_clearance_mujoco = std::min(stats_.min_clearance_mujoco, clearance_mujoco);
     if (clearance < stats_.min_clearance) {
       stats_.min_clearance = clearance;
       stats_.t_min_clearance = t;
@@ -261,7 +294,7 @@ class SafetyRun final : public sim::CellController {
     // camera timeout the person must be unknown, and 0.5 s later the robot at rest.
     const double speed = ticks_ > 1 ? (tip - last_tip_).norm() / dt : 0.0;
     for (const auto& o : s_.occlusions) {
-      if (o.camera >= 0) continue;
+      if (o.camera >= 0 || !o.joints.empty()) continue;
       const double timeout = s_.fusion.camera_timeout + 0.05;
       if (t >= o.begin + timeout && t <= o.end && known) ++stats_.unknown_missed;
       if (t >= o.begin + timeout + 0.5 && t <= o.end)
@@ -274,6 +307,8 @@ class SafetyRun final : public sim::CellController {
       trace_.t.push_back(t);
       trace_.clearance.push_back(clearance);
       trace_.clearance_est.push_back(clearance_est);
+      trace_.clearance_mujoco.push_back(clearance_mujoco);
+      trace_.guarded.push_back(guard_.guarded_parts());
       trace_.rate.push_back(rate_);
       trace_.cycles.push_back(tau_ / path_.cycle_time());
       trace_.mode.push_back(static_cast<double>(mode_));
@@ -310,8 +345,12 @@ class SafetyRun final : public sim::CellController {
     sim::SkeletonCameraParams p = c == 0 ? s.safety.primary_camera : s.safety.secondary_camera;
     p.id = c;
     p.seed = 2 * seed + c;
-    for (const auto& o : s.safety.occlusions)
-      if (o.camera == c || o.camera < 0) p.occlusions.push_back({o.begin, o.end, true, {}, 0.0});
+    for (const auto& o : s.safety.occlusions) {
+      if (o.camera != c && o.camera >= 0) continue;
+      sim::OcclusionEpisode e{o.begin, o.end, o.joints.empty(), {}, 0.0};
+      for (int j : o.joints) e.hidden[static_cast<std::size_t>(j)] = true;
+      p.occlusions.push_back(e);
+    }
     return p;
   }
   static std::array<Pose, estimation::kMaxCameras> camera_poses(const Scenario& s, int seed) {
@@ -369,13 +408,15 @@ class SafetyRun final : public sim::CellController {
   safety::SpeedSeparationMonitor ssm_;
   safety::PotentialField field_;
   safety::PotentialFieldOutput field_out_;
+  safety::LostPartGuard guard_, ssm_guard_;
+  sim::MujocoClearance mujoco_;
   safety::SafetyMode mode_ = safety::SafetyMode::nominal;
   estimation::SkeletonFusion fusion_;
   std::vector<sim::SkeletonCamera> cameras_;
   std::vector<sim::DeliveredFrame> frames_;
   estimation::FusedSkeleton fused_;
   sim::HumanState truth_;
-  model::HumanBody seen_body_, ssm_seen_body_, true_body_;
+  model::HumanBody seen_raw_, seen_body_, ssm_seen_body_, true_body_;
   safety::SafetyFilterOutput out_;
   Pose X_tip0_;
   PolylineDistance path_distance_;
@@ -397,6 +438,8 @@ struct MethodSummary {
   int runs = 0, feasible_runs = 0;
   double lost_speed_max = 0.0, speed_before_lost = 0.0;
   long unknown_missed = 0, protective_stops = 0;
+  double min_hand_clearance = kInf, min_clearance_mujoco = kInf, max_growth = 0.0;
+  long guarded_cycles = 0, guard_unknown_cycles = 0;
 };
 
 MethodSummary summarise(const std::string& method, const std::vector<RunStats>& all) {
@@ -421,6 +464,11 @@ MethodSummary summarise(const std::string& method, const std::vector<RunStats>& 
     m.speed_before_lost = std::max(m.speed_before_lost, r.speed_before_lost);
     m.unknown_missed += r.unknown_missed;
     m.protective_stops += r.protective_stops;
+    m.min_hand_clearance = std::min(m.min_hand_clearance, r.min_hand_clearance);
+    m.min_clearance_mujoco = std::min(m.min_clearance_mujoco, r.min_clearance_mujoco);
+    m.max_growth = std::max(m.max_growth, r.max_growth);
+    m.guarded_cycles += r.guarded_cycles;
+    m.guard_unknown_cycles += r.guard_unknown_cycles;
   }
   if (m.runs > 0) {
     const double n = m.runs;
@@ -430,10 +478,12 @@ MethodSummary summarise(const std::string& method, const std::vector<RunStats>& 
 }
 
 /// The 3-D view of one run's closest approach.
-std::string closest_approach_svg(const model::Kinematics& kin, const model::HumanModel& human,
-                                 const RunStats& r, const RunTrace& trace,
-                                 const std::vector<Vec3>& nominal, double ds) {
-  safety::RobotBody body(kin);
+std::string closest_approach_svg(const model::Kinematics& kin,
+                                 const std::vector<safety::RobotCapsuleSpec>& tool,
+                                 const model::HumanModel& human, const RunStats& r,
+                                 const RunTrace& trace, const std::vector<Vec3>& nominal,
+                                 double ds) {
+  safety::RobotBody body(kin, tool);
   body.update(r.q_at_min, JointVec::Zero(kin.dof()));
   model::SkeletonFrame f;
   f.position = r.human_at_min;
@@ -473,6 +523,13 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   const Pose X_flange_tcp =
       robot.flange_to_tool_mount() * (s.tool_description ? s.tool_description->tcp : Pose());
   const model::Kinematics kin(robot, X_flange_tcp);
+  // The tool's shapes as capsules on the last link, for the barrier and the capsule figure
+  // (MuJoCo's figure uses the shapes themselves).
+  std::vector<safety::RobotCapsuleSpec> tool;
+  if (s.tool_description)
+    for (const auto& c :
+         model::covering_capsules(*s.tool_description, robot.flange * robot.flange_to_tool_mount()))
+      tool.push_back({kin.dof() - 1, c});
   const model::HumanModel human = model::load_human(model::find_human_file(sc.human));
   model::HumanModel seen_human = human;  // what the safety layer assumes: radii + tracking margin
   for (double& r : seen_human.radius) r += sc.perfect_tracking ? 0.0 : sc.tracking_margin;
@@ -512,7 +569,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       sim::Cell cell(robot, s.tool_description, cp);
       cell.reset(ik.q);
       SafetyRun run(s, parse_method(name), seed, human, seen_human, seen_human_one_camera, kin,
-                    ik.q, X_start);
+                    tool, cell.mjcf(), ik.q, X_start);
       cell.add_controller(run);
       cell.run_for(s.duration);
       stats.push_back(run.finish());
@@ -532,6 +589,21 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
     r.metrics.push_back({n + "_min_clearance_mm",
                          n + ": smallest robot-person clearance (all runs)", 1e3 * m.min_clearance,
                          "mm"});
+    r.metrics.push_back({n + "_min_clearance_mujoco_mm",
+                         n + ": smallest robot/tool-person distance by MuJoCo (all runs; capped at "
+                             "the search margin)",
+                         1e3 * m.min_clearance_mujoco, "mm"});
+    r.metrics.push_back({n + "_min_hand_clearance_mm",
+                         n + ": smallest clearance to the true reaching hand and forearm",
+                         1e3 * m.min_hand_clearance, "mm"});
+    r.metrics.push_back({n + "_guarded_cycles",
+                         n + ": cycles with a body part guarded by its grown capsule, all runs",
+                         static_cast<double>(m.guarded_cycles), ""});
+    r.metrics.push_back({n + "_guard_unknown_cycles",
+                         n + ": cycles a guarded part grew past the limit (person unknown), all runs",
+                         static_cast<double>(m.guard_unknown_cycles), ""});
+    r.metrics.push_back({n + "_max_growth_mm", n + ": largest growth of a guarded part",
+                         1e3 * m.max_growth, "mm"});
     r.metrics.push_back({n + "_min_clearance_feasible_mm",
                          n + ": smallest clearance in runs without infeasible cycles",
                          m.feasible_runs > 0 ? 1e3 * m.min_clearance_feasible : NAN, "mm"});
@@ -582,7 +654,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
     r.metrics.push_back(
         {"cbf_vs_ssm_progress", "path progress, CBF / SSM", cbf->cycles / ssm->cycles, "x"});
   bool both_lost = false;
-  for (const auto& oc : sc.occlusions) both_lost |= oc.camera < 0;
+  for (const auto& oc : sc.occlusions) both_lost |= oc.camera < 0 && oc.joints.empty();
   if (both_lost)
     for (const auto& m : summaries) {
       r.metrics.push_back(
@@ -630,17 +702,20 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
                   std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
   {
     std::ofstream csv(r.folder / "runs.csv");
-    csv << "method,seed,min_clearance_m,t_min_clearance_s,time_below_ds_s,progress_cycles,"
-           "deviation_max_m,deviation_rms_m,"
-           "infeasible_cycles,stop_cycles,constrained_cycles,fused_error_rms_m,fused_error_max_m,"
+    csv << "method,seed,min_clearance_m,min_clearance_mujoco_m,min_hand_clearance_m,"
+           "t_min_clearance_s,time_below_ds_s,progress_cycles,deviation_max_m,deviation_rms_m,"
+           "infeasible_cycles,stop_cycles,constrained_cycles,guarded_cycles,"
+           "guard_unknown_cycles,max_growth_m,fused_error_rms_m,fused_error_max_m,"
            "occluded_error_max_m,lost_speed_max_m_s\n";
     for (const auto& st : stats)
       csv << fmt::format(
-          "{},{},{:.5f},{:.3f},{:.3f},{:.4f},{:.5f},{:.5f},{},{},{},{:.5f},{:.5f},{:.5f},{:.5f}\n",
-          st.method, st.seed, st.min_clearance, st.t_min_clearance, st.time_below_ds, st.cycles,
-          st.deviation_max, st.deviation_rms, st.infeasible_cycles, st.stop_cycles,
-          st.constrained_cycles, st.fused_error_rms, st.fused_error_max, st.occluded_error_max,
-          st.lost_speed_max);
+          "{},{},{:.5f},{:.5f},{:.5f},{:.3f},{:.3f},{:.4f},{:.5f},{:.5f},{},{},{},{},{},{:.4f},"
+          "{:.5f},{:.5f},{:.5f},{:.5f}\n",
+          st.method, st.seed, st.min_clearance, st.min_clearance_mujoco, st.min_hand_clearance,
+          st.t_min_clearance, st.time_below_ds, st.cycles, st.deviation_max, st.deviation_rms,
+          st.infeasible_cycles, st.stop_cycles, st.constrained_cycles, st.guarded_cycles,
+          st.guard_unknown_cycles, st.max_growth, st.fused_error_rms, st.fused_error_max,
+          st.occluded_error_max, st.lost_speed_max);
   }
   std::vector<Series> clearance, cycles, top, side;
   top.push_back({"nominal", {}, {}});
@@ -662,15 +737,17 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       a.x.push_back(p.x()), a.y.push_back(p.y()), b.x.push_back(p.y()), b.y.push_back(p.z());
     top.push_back(std::move(a));
     side.push_back(std::move(b));
-    SignalLog log({"t", "clearance_m", "clearance_estimated_m", "rate", "cycles", "mode",
-                   "hand_error_m", "tip_x", "tip_y", "tip_z", "ref_x", "ref_y", "ref_z"},
+    SignalLog log({"t", "clearance_m", "clearance_estimated_m", "clearance_mujoco_m", "rate",
+                   "cycles", "mode", "hand_error_m", "guarded_parts", "tip_x", "tip_y", "tip_z",
+                   "ref_x", "ref_y", "ref_z"},
                   tr.t.size());
     for (std::size_t k = 0; k < tr.t.size(); ++k) {
       log.new_row();
-      const double row[] = {tr.t[k],       tr.clearance[k], tr.clearance_est[k], tr.rate[k],
-                            tr.cycles[k],  tr.mode[k],      tr.hand_error[k],    tr.tip[k].x(),
-                            tr.tip[k].y(), tr.tip[k].z(),   tr.ref[k].x(),       tr.ref[k].y(),
-                            tr.ref[k].z()};
+      const double row[] = {tr.t[k],          tr.clearance[k], tr.clearance_est[k],
+                            tr.clearance_mujoco[k], tr.rate[k], tr.cycles[k],
+                            tr.mode[k],       tr.hand_error[k], tr.guarded[k],
+                            tr.tip[k].x(),    tr.tip[k].y(),   tr.tip[k].z(),
+                            tr.ref[k].x(),    tr.ref[k].y(),   tr.ref[k].z()};
       for (std::size_t c = 0; c < std::size(row); ++c) log.set(c, row[c]);
     }
     log.write_csv(r.folder / fmt::format("trace-{}.csv", n));
@@ -711,19 +788,23 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       if (x.method == sc.methods[i] && x.seed == s.cell.seed) st = &x;
     if (!st || !std::isfinite(st->min_clearance)) continue;
     const std::string file = "scene-" + sc.methods[i] + ".svg";
-    write_text_file(r.folder / file, closest_approach_svg(kin, human, *st, traces[i], nominal, ds));
+    write_text_file(r.folder / file,
+                    closest_approach_svg(kin, tool, human, *st, traces[i], nominal, ds));
     images.push_back(file);
   }
   write_text_file(r.folder / "summary.json", r.to_json().dump(2) + "\n");
 
-  std::string table =
-      fmt::format("{:<16} {:>9} {:>9} {:>9} {:>8} {:>9} {:>10} {:>7}\n", "method", "min [mm]",
-                  "feas [mm]", "<Ds [s]", "cycles", "dev [mm]", "infeasible", "stops");
+  std::string table = fmt::format(
+      "{:<16} {:>9} {:>11} {:>10} {:>9} {:>9} {:>8} {:>9} {:>10} {:>7} {:>8}\n", "method",
+      "min [mm]", "MuJoCo [mm]", "hand [mm]", "feas [mm]", "<Ds [s]", "cycles", "dev [mm]",
+      "infeasible", "stops", "guarded");
   for (const auto& m : summaries)
-    table +=
-        fmt::format("{:<16} {:>9.1f} {:>9.1f} {:>9.2f} {:>8.2f} {:>9.1f} {:>10} {:>7}\n", m.method,
-                    1e3 * m.min_clearance, 1e3 * m.min_clearance_feasible, m.time_below_ds,
-                    m.cycles, 1e3 * m.deviation_max, m.infeasible_cycles, m.stop_cycles);
+    table += fmt::format(
+        "{:<16} {:>9.1f} {:>11.1f} {:>10.1f} {:>9.1f} {:>9.2f} {:>8.2f} {:>9.1f} {:>10} {:>7} "
+        "{:>8}\n",
+        m.method, 1e3 * m.min_clearance, 1e3 * m.min_clearance_mujoco, 1e3 * m.min_hand_clearance,
+        1e3 * m.min_clearance_feasible, m.time_below_ds, m.cycles, 1e3 * m.deviation_max,
+        m.infeasible_cycles, m.stop_cycles, m.guarded_cycles);
   std::vector<Metric> mt;
   for (const auto& mv : r.metrics) mt.push_back({mv.label, mv.value, mv.unit});
   std::string text =

@@ -23,7 +23,8 @@ void read_safety_scenario(const ConfigNode& node, SafetyScenario& s) {
   }
   s.occlusions.clear();
   if (auto list = node.find("occlusions")) {
-    const char* shape = "a list of {camera: 0, 1 or -1 (both), begin: s, end: s}";
+    const char* shape =
+        "a list of {camera: 0, 1 or -1 (both), begin: s, end: s, joints: [names] (optional)}";
     if (!list->is_sequence()) list->fail("", list->value_text(), shape);
     for (std::size_t i = 0; i < list->size(); ++i) {
       const ConfigNode k = (*list)[i];
@@ -33,6 +34,19 @@ void read_safety_scenario(const ConfigNode& node, SafetyScenario& s) {
       o.begin = k.number("begin", Range::non_negative());
       o.end = k.number("end", Range::non_negative());
       if (!(o.end > o.begin)) k.fail("end", k.value_text("end"), fmt::format("a time after begin ({:g} s)", o.begin));
+      if (auto joints = k.find("joints")) {
+        std::string names;
+        for (const auto n : model::kSkeletonJointNames) names += (names.empty() ? "" : ", ") + std::string(n);
+        const std::string allowed = "a non-empty list of joint names from: " + names;
+        if (!joints->is_sequence() || joints->size() == 0) joints->fail("", joints->value_text(), allowed);
+        for (std::size_t j = 0; j < joints->size(); ++j) {
+          const ConfigNode jn = (*joints)[j];
+          const std::string name = jn.is_scalar() ? jn.as_text() : "";
+          const auto it = std::find(model::kSkeletonJointNames.begin(), model::kSkeletonJointNames.end(), name);
+          if (it == model::kSkeletonJointNames.end()) jn.fail("", jn.value_text(), allowed);
+          o.joints.push_back(static_cast<int>(it - model::kSkeletonJointNames.begin()));
+        }
+      }
       s.occlusions.push_back(o);
     }
   }
@@ -52,6 +66,11 @@ YAML::Node safety_to_yaml(const SafetyScenario& s) {
     k["camera"] = o.camera;
     k["begin"] = o.begin;
     k["end"] = o.end;
+    if (!o.joints.empty()) {
+      YAML::Node joints(YAML::NodeType::Sequence);
+      for (int j : o.joints) joints.push_back(std::string(model::kSkeletonJointNames[static_cast<std::size_t>(j)]));
+      k["joints"] = joints;
+    }
     k.SetStyle(YAML::EmitterStyle::Flow);
     list.push_back(k);
   }

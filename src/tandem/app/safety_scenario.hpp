@@ -13,6 +13,7 @@
 #include "tandem/core/config.hpp"
 #include "tandem/estimation/skeleton_fusion.hpp"
 #include "tandem/safety/cartesian_pd.hpp"
+#include "tandem/safety/lost_part_guard.hpp"
 #include "tandem/safety/potential_field.hpp"
 #include "tandem/safety/safety_filter.hpp"
 #include "tandem/safety/speed_separation.hpp"
@@ -22,11 +23,13 @@
 namespace tandem::app {
 
 /// A camera loses sight of the person from `begin` to `end` (s): camera 0 (primary), 1, or -1
-/// for both.
+/// for both; of every joint, or only of `joints` (model::SkeletonJoint indices; YAML: names,
+/// e.g. [wrist_right, hand_right]: a hand hidden behind the arm).
 struct CameraOcclusion {
   int camera = 0;
   double begin = 0.0;
   double end = 0.0;
+  std::vector<int> joints;  ///< empty: the whole person
 };
 
 struct SafetyScenario {
@@ -61,6 +64,11 @@ struct SafetyScenario {
   double single_camera_margin = 0.03;
   /// true: the safety layer sees the true skeleton (no cameras), to separate tracking errors.
   bool perfect_tracking = false;
+  /// Lost or stale body parts stay guarded by their last capsule grown at the worst-case human
+  /// speed, up to a limit (then the person is unknown); every method gets the guarded body.
+  safety::LostPartParams lost_part;
+  /// m: robot-person distances searched by MuJoCo up to this (the independent clearance).
+  double mujoco_margin = 0.5;
 
   template <class V>
   void visit(V& v) {
@@ -80,6 +88,8 @@ struct SafetyScenario {
     v("tracking_margin", tracking_margin, Range::closed(0.0, 0.3), "m");
     v("single_camera_margin", single_camera_margin, Range::closed(0.0, 0.3), "m");
     v("perfect_tracking", perfect_tracking);
+    v.section("lost_part", lost_part);
+    v("mujoco_margin", mujoco_margin, Range::open_closed(0.0, 5.0), "m");
   }
 };
 

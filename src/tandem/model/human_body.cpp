@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "tandem/core/config.hpp"
+#include "tandem/core/numbers.hpp"
 #include "tandem/model/data_paths.hpp"
 #include "tandem/model/description_yaml.hpp"
 
@@ -94,6 +95,12 @@ Status build_human_body(const HumanModel& model, const SkeletonFrame& skeleton,
     const int jb = index(kBodyPartJoints[i].to);
     c = BodyCapsule{};
     c.capsule.radius = model.radius[i];
+    if (motion != nullptr) {
+      // NaN ages count as never measured (+inf), so a guard treats them as stale.
+      const double age_a = motion->age[static_cast<std::size_t>(ja)];
+      const double age_b = motion->age[static_cast<std::size_t>(jb)];
+      c.age = std::isnan(age_a) || std::isnan(age_b) ? kInf : std::max(age_a, age_b);
+    }
     if (!finite_joint(skeleton, motion, ja) || !finite_joint(skeleton, motion, jb) ||
         !(model.radius[i] >= 0.0)) {
       continue;  // unusable, zeros

@@ -96,10 +96,14 @@ std::filesystem::path find_human_file(const std::string& name_or_path);
 struct SkeletonMotion {
   std::array<Vec3, kSkeletonJoints> velocity{};
   std::array<Vec3, kSkeletonJoints> acceleration{};
+  /// s since each joint was last measured (the fusion's FusedJoint::age; 0 for a perfect
+  /// tracker). The safety layer's LostPartGuard replaces parts whose data is too old.
+  std::array<double, kSkeletonJoints> age{};
 
   SkeletonMotion() {
     velocity.fill(Vec3::Zero());
     acceleration.fill(Vec3::Zero());
+    age.fill(0.0);
   }
 };
 
@@ -111,6 +115,16 @@ struct BodyCapsule {
   Vec3 acceleration_a{Vec3::Zero()};  ///< m/s²
   Vec3 acceleration_b{Vec3::Zero()};
   bool usable = false;  ///< false: a joint is missing or not finite; ignore this capsule
+  /// s, age of the older of the two joints' data (SkeletonMotion::age; +inf when a joint was
+  /// never measured, 0 without a motion). Set for unusable capsules too.
+  double age = 0.0;
+  /// m/s, rate at which the radius grows (a part guarded by its grown last state,
+  /// safety::LostPartGuard): the surface approaches every outside point at this speed on top of
+  /// the end-point velocities, which the barrier's ḣ includes. 0 for a tracked part.
+  double radius_rate = 0.0;
+  /// true: not the tracked part but its last fused state grown by the worst-case human speed
+  /// times the data's age (safety::LostPartGuard).
+  bool guarded = false;
 
   /// Axis point at parameter t in [0, 1], its velocity and acceleration (eq. 6.22 for a rigid
   /// bone, see the file comment).
@@ -135,7 +149,8 @@ struct HumanBody {
 
 /// Builds the 12 capsules of fig. 6.4 from a skeleton. A capsule is usable only if both its
 /// joints are valid and their positions (and motions, when given) are finite; the others are
-/// marked unusable and hold zeros. `motion` may be null (all velocities zero).
+/// marked unusable and hold zeros. `motion` may be null (all velocities zero, ages 0); with it,
+/// each capsule's `age` is the larger of its joints' ages.
 /// Returns ok (all 12 usable), limited (some unusable) or invalid_input (none usable).
 /// Real-time safe.
 Status build_human_body(const HumanModel& model, const SkeletonFrame& skeleton,

@@ -28,25 +28,26 @@ BarrierValue evaluate_barrier(const BarrierParams& p, const BarrierPoints& pts) 
   out.floored = !(out.h >= p.min_h);
   const double h = out.floored ? p.min_h : out.h;
   const Vec3 v = pts.v_c - pts.v_h;
-  const double hd = out.normal.dot(v);
+  const double nv = out.normal.dot(v);
+  const double hd = nv - pts.radius_rate;  // a growing human capsule approaches at its rate
   out.h_dot = hd;
   const double q = 1.0 + p.b_e * hd * hd;
   out.B = -std::log(h / (1.0 + h)) + p.a_e * p.b_e * hd * hd / q;
-  // dB/dḣ = 2 a_E b_E ḣ / (1 + b_E ḣ²)²; ḧ = nᵀ(ẍ_c - ẍ_h) + (|v|² - ḣ²) / rho.
+  // dB/dḣ = 2 a_E b_E ḣ / (1 + b_E ḣ²)²; ḧ = nᵀ(ẍ_c - ẍ_h) + (|v|² - (nᵀv)²) / rho.
   const double c = 2.0 * p.a_e * p.b_e * hd / (q * q);
   out.a_B = c * out.normal;
   const double rho = std::max(out.rho, kMinRho);
-  const double hdd_drift = -out.normal.dot(pts.a_h) + (v.squaredNorm() - hd * hd) / rho;
+  const double curvature = (v.squaredNorm() - nv * nv) / rho;
+  const double hdd_drift = -out.normal.dot(pts.a_h) + curvature;
   out.b_B = -hd / (h * (1.0 + h)) + c * hdd_drift;
   out.rhs = p.gamma / out.B - out.b_B;
   if (!out.floored) {
     out.row_a = out.a_B;
     out.row_rhs = out.rhs;
   } else {
-    // Recovery: ḧ = nᵀ(ẍ_c - ẍ_h) + (|v|² - ḣ²)/rho >= k_r (v_r - ḣ).
+    // Recovery: ḧ = nᵀ(ẍ_c - ẍ_h) + (|v|² - (nᵀv)²)/rho >= k_r (v_r - ḣ).
     out.row_a = -out.normal;
-    out.row_rhs = -out.normal.dot(pts.a_h) + (v.squaredNorm() - hd * hd) / rho -
-                  p.recovery_gain * (p.recovery_speed - hd);
+    out.row_rhs = -out.normal.dot(pts.a_h) + curvature - p.recovery_gain * (p.recovery_speed - hd);
   }
   return out;
 }
@@ -152,6 +153,7 @@ Status BarrierSet::update(const RobotBody& robot, const model::HumanBody& human)
       pts.a_h = part.acceleration(row.t_human);
       pts.v_c = robot.point_velocity(rc.link, pts.x_c);
       pts.radius_sum = rc.capsule.radius + part.capsule.radius;
+      pts.radius_rate = part.radius_rate;
       pts.fallback_normal = cd[ub].normal;
       robot.point_jacobian(rc.link, pts.x_c, row.Jp);
       row.bias = robot.point_bias_acceleration(rc.link, pts.x_c);

@@ -90,6 +90,49 @@ TEST(Barrier, AnalyticDerivativesMatchFiniteDifferencesAlongTrajectories) {
   RecordProperty("worst_relative_error", std::to_string(worst));
 }
 
+// A human capsule growing at a constant rate (a lost part guarded by its grown last state):
+// ḣ and Ḃ = a_B ẍ_c + b_B must still be the time derivatives of h and B, now with the radius
+// sum r0 + ṙ t, against central differences.
+TEST(Barrier, GrowingHumanRadiusEntersHDotAndTheRow) {
+  const BarrierParams p;
+  std::mt19937_64 rng(1515);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int checked = 0;
+  for (int n = 0; n < 400; ++n) {
+    const Traj robot = random_traj(rng, Vec3::Zero(), 1.0);
+    const Traj human = random_traj(rng, rand3(rng, 0.8), 0.5);
+    const double r0 = 0.05 + 0.1 * u(rng), rate = 1.6 * u(rng);
+    auto points = [&](double t) {
+      BarrierPoints b;
+      b.x_c = robot.pos(t);
+      b.v_c = robot.vel(t);
+      b.x_h = human.pos(t);
+      b.v_h = human.vel(t);
+      b.a_h = human.acc(t);
+      b.radius_sum = r0 + rate * t;
+      b.radius_rate = rate;
+      return b;
+    };
+    const double t0 = 0.2, dt = 1e-5;
+    const BarrierValue v0 = evaluate_barrier(p, points(t0));
+    if (v0.h < 0.02) continue;
+    const BarrierValue vp = evaluate_barrier(p, points(t0 + dt));
+    const BarrierValue vm = evaluate_barrier(p, points(t0 - dt));
+    ASSERT_NEAR((vp.h - vm.h) / (2 * dt), v0.h_dot, 1e-8 * (1.0 + std::abs(v0.h_dot)));
+    const double dB = v0.a_B.dot(robot.acc(t0)) + v0.b_B;
+    ASSERT_NEAR((vp.B - vm.B) / (2 * dt), dB, 1e-6 * (1.0 + std::abs(dB))) << "case " << n;
+    ++checked;
+  }
+  EXPECT_GT(checked, 150);
+  // Hand-computed: robot at rest 0.5 m from a point-like human capsule growing at 1.6 m/s:
+  // ḣ = -1.6 m/s although nothing moves.
+  BarrierPoints still;
+  still.x_c = Vec3(0.5, 0, 0);
+  still.radius_sum = 0.1;
+  still.radius_rate = 1.6;
+  EXPECT_DOUBLE_EQ(evaluate_barrier(p, still).h_dot, -1.6);
+}
+
 TEST(Barrier, ApproachingTheHumanRestrictsAccelerationTowardsIt) {
   const BarrierParams p;
   BarrierPoints b;
