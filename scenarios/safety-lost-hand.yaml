@@ -2,7 +2,7 @@
 # BOTH cameras for 1.5 s while it goes out across the robot's path, the torso and the rest of
 # the arm staying visible. The fusion drops the two joints after its joint timeout; the hand and
 # forearm capsules are then guarded by their last fresh state grown at 1.6 m/s (ISO/TS 15066's
-# hand-arm speed) times the age of the data, until seen again or grown past 1.2 m (then the
+# hand-arm speed) times the age of the data, until seen again or grown past 3.5 m (then the
 # person counts as unknown and the robot stops). Checked: the clearance to the TRUE hand stays
 # >= D_s - 1 cm in every run; reported: the cycles guarded by a grown capsule, and the clearance
 # as MuJoCo computes it from the generated model with the gripper's real shapes.
@@ -25,6 +25,6 @@ safety:
   # motion when infeasible, rows against the 3 nearest body parts, recovery at 0.1 m/s.
   filter: {max_joint_acceleration: 15.0, relaxation_weight: 100,
            barriers: {capsules_per_link: 3, barrier: {recovery_speed: 0.1}}}
-  lost_part: {max_human_speed: 1.6, stale_age: 0.1, max_growth: 1.2}   # the defaults
+  lost_part: {max_human_speed: 1.6, stale_age: 0.1, max_growth: 3.5, settle_time: 0.2}   # the defaults
   occlusions:
     - {camera: -1, begin: 9.6, end: 11.1, joints: [wrist_right, hand_right]}

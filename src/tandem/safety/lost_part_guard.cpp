@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "tandem/core/numbers.hpp"
+
 namespace tandem::safety {
 
 LostPartGuard::LostPartGuard(const LostPartParams& p) : p_(p) {
@@ -13,6 +15,8 @@ void LostPartGuard::reset() noexcept {
   anchor_.fill(model::BodyCapsule{});
   measured_at_.fill(0.0);
   has_anchor_.fill(false);
+  was_lost_.fill(false);
+  settle_until_.fill(-kInf);
   guarded_ = 0;
   growth_ = 0.0;
 }
@@ -38,6 +42,9 @@ Status LostPartGuard::update(const model::HumanBody& seen, double t,
     const model::BodyCapsule& s = seen.parts[i];
     model::BodyCapsule& o = out.parts[i];
     if (s.usable && s.age <= p_.stale_age) {  // fresh (a NaN or +inf age is never fresh)
+      // Re-acquired after its joints were lost: the fusion restarted them at rest.
+      if (was_lost_[i]) settle_until_[i] = t + p_.settle_time;
+      was_lost_[i] = false;
       o = s;
       o.guarded = false;
       o.radius_rate = 0.0;
@@ -45,6 +52,14 @@ Status LostPartGuard::update(const model::HumanBody& seen, double t,
       measured_at_[i] = t - s.age;
       has_anchor_[i] = true;
       ++usable;
+      if (t < settle_until_[i]) {
+        // Settling: where it is, but not how fast it moves (the filter restarted at rest).
+        o.capsule.radius += p_.max_human_speed * s.age;
+        o.velocity_a = o.velocity_b = o.acceleration_a = o.acceleration_b = Vec3::Zero();
+        o.radius_rate = p_.max_human_speed;
+        o.guarded = true;
+        ++guarded_;
+      }
       continue;
     }
     if (!has_anchor_[i]) {  // never tracked: nothing to grow from
@@ -63,6 +78,7 @@ Status LostPartGuard::update(const model::HumanBody& seen, double t,
     o.age = age;
     o.guarded = true;
     o.usable = true;
+    was_lost_[i] = was_lost_[i] || !s.usable;
     ++usable;
     ++guarded_;
     growth_ = std::max(growth_, growth);

@@ -23,6 +23,13 @@
 /// joint_timeout before declaring it lost; a hand that stops mid-reach would be extrapolated
 /// past its stop) is replaced by the grown anchor as well. A part never seen fresh has no anchor
 /// and stays unusable, as before (nothing was tracked; e.g. legs hidden by the table).
+///
+/// Re-acquired parts settle: the fusion restarts a joint that comes back after being lost
+/// (invalid) at its measurement with zero velocity, so for `settle_time` after a part whose
+/// joints were lost is fresh again its velocity is not trusted (a part that was only stale keeps
+/// its filter and is trusted at once): the part is its fresh capsule (grown by v_max × its small data age), static, with
+/// radius_rate = v_max, i.e. the barrier assumes it approaches at the worst-case speed (a hand
+/// that reappears mid-reach next to a robot that waited for it).
 
 #include <array>
 
@@ -41,14 +48,19 @@ struct LostPartParams {
   /// 0.1 s is three frames of a 30 Hz camera: two cameras deliver a joint every ~17 ms, so
   /// only a real loss (occlusion, repeated rejections) gets this old.
   double stale_age = 0.1;
-  /// m: largest growth; beyond it the person counts as unknown (stop). 1.2 m (0.75 s at
-  /// 1.6 m/s) is about a UR5-class arm's reach (0.85 m) plus the 0.3-0.4 m from the shared
-  /// workspace at the table to its base: a hand capsule grown that far covers everywhere the
-  /// robot can go, so the barrier has no way left to give and a stop says so honestly. Until
-  /// then the growing capsule pushes the robot away from where the hand was; a smaller limit
-  /// stops it near the hand instead, and the hidden hand may reach the stopped arm
-  /// (safety-lost-hand, docs/safety-barriers.md: 74.9 mm with 0.8 m, 144.1 mm with 1.2 m).
-  double max_growth = 1.2;
+  /// m: largest growth; beyond it the person counts as unknown (stop). 3.5 m (2.2 s at
+  /// 1.6 m/s) is about the size of the cell: a capsule grown that far says only "somewhere in
+  /// the cell", and the stop is the last resort. Chosen on safety-lost-hand, and why not less:
+  /// until the limit the growing capsule pushes the robot away from where the hand was; a stop
+  /// leaves the robot where it is while the hidden hand goes on reaching. With 1.2 m (the UR5's
+  /// reach plus the table to its base: the capsule then covers every place the robot can go)
+  /// the hand of seed 14 came to 45.4 mm of the stopped arm; with 3.5 m the 0.5-2 s occlusions
+  /// of the issue never reach the limit (docs/safety-barriers.md).
+  double max_growth = 3.5;
+  /// s after a lost part is fresh again during which its velocity is not trusted (see the
+  /// file comment). 0.2 s: six frames of two 30 Hz cameras, the time the fusion's filter needs
+  /// to pick up a 1 m/s hand after a restart at zero velocity (estimate).
+  double settle_time = 0.2;
 
   template <class V>
   void visit(V& v) {
@@ -56,6 +68,7 @@ struct LostPartParams {
     v("max_human_speed", max_human_speed, Range::open_closed(0.0, 10.0), "m/s");
     v("stale_age", stale_age, Range::closed(0.0, 10.0), "s");
     v("max_growth", max_growth, Range::open_closed(0.0, 10.0), "m");
+    v("settle_time", settle_time, Range::closed(0.0, 10.0), "s");
   }
 };
 
@@ -70,7 +83,8 @@ class LostPartGuard {
 
   /// From the body the safety layer sees at time `t` (s; seen.stamp is ignored), the body it
   /// must use: fresh parts as they are, lost or stale parts with an anchor as grown capsules
-  /// (guarded = true), parts never seen fresh unusable. Returns
+  /// (guarded = true), re-acquired parts settling (guarded = true, their fresh position, the
+  /// worst-case approach rate), parts never seen fresh unusable. Returns
   ///  - ok: no part guarded and every part usable;
   ///  - limited: some part guarded or unusable (the person is still known);
   ///  - fault: a guarded part's growth exceeds max_growth, the person counts as unknown;
@@ -89,6 +103,8 @@ class LostPartGuard {
   std::array<model::BodyCapsule, model::kBodyParts> anchor_{};
   std::array<double, model::kBodyParts> measured_at_{};  ///< s, t_meas of each anchor
   std::array<bool, model::kBodyParts> has_anchor_{};
+  std::array<bool, model::kBodyParts> was_lost_{};  ///< unusable since it was last fresh
+  std::array<double, model::kBodyParts> settle_until_{};  ///< s, end of a re-acquired settle
   int guarded_ = 0;
   double growth_ = 0.0;
 };

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+
+#include "tandem/core/config.hpp"
 
 namespace tandem::app {
 namespace {
@@ -109,6 +112,54 @@ TEST(SafetyRunner, BothCamerasLostStopsTheRobot) {
   EXPECT_LT(r.metric("cbf_lost_speed_max"), 0.01);
   EXPECT_EQ(r.metric("cbf_unknown_missed"), 0);
   EXPECT_TRUE(r.passed());
+}
+
+// Issue 15: the reaching hand (wrist and hand joints) hidden from both cameras for 1.5 s during
+// the reach, torso visible. On seed 1, where a stop at 0.8 m of growth let the hidden hand come
+// to 74.9 mm of the stopped arm, the guarded hand keeps D_s - 1 cm to the TRUE hand, by the
+// capsule model and by MuJoCo's distance (gripper shapes); the guard was active through the
+// occlusion (1.5 s - stale_age = 1400 cycles at least). Without the guard (the old behaviour:
+// the lost hand has no row) the same person's hand is hit.
+TEST(SafetyRunner, LostHandStaysGuardedAndWithoutTheGuardIsHit) {
+  Scenario s = scenario("safety-lost-hand.yaml");
+  s.safety.people = 1;
+  s.duration = 12.0;  // the occlusion is 9.6-11.1 s, the hand back at rest by about 12 s
+  RunOptions o;
+  o.runs_root = temp_runs("lost-hand");
+  o.progress = false;
+  const RunResult r = run_safety(s, o);
+  const double ds = s.safety.filter.barriers.barrier.safety_distance;
+  EXPECT_GE(r.metric("cbf_min_hand_clearance_mm"), 1e3 * ds - 10.0);
+  EXPECT_GE(r.metric("cbf_min_clearance_mujoco_mm"), 1e3 * ds - 10.0);
+  EXPECT_GE(r.metric("cbf_guarded_cycles"), 1400);
+  EXPECT_TRUE(r.passed()) << (r.failed_checks.empty() ? "" : r.failed_checks.front());
+  s.safety.lost_part.enabled = false;
+  const RunResult old = run_safety(s, o);
+  EXPECT_EQ(old.metric("cbf_guarded_cycles"), 0);
+  EXPECT_LT(old.metric("cbf_min_hand_clearance_mm"), 1e3 * ds - 10.0);
+  EXPECT_FALSE(old.passed());
+}
+
+// A joint list that names no joint is bad input naming the file, the key and the joints allowed.
+TEST(SafetyRunner, OcclusionJointsAreCheckedByName) {
+  const auto dir = temp_runs("bad-joints");
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "bad.yaml";
+  std::ifstream in(std::filesystem::path(TANDEM_DATA_DIR) / "scenarios" / "safety-lost-hand.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string good = "joints: [wrist_right, hand_right]";
+  ASSERT_NE(text.find(good), std::string::npos);
+  text.replace(text.find(good), good.size(), "joints: [wrist_right, hand_rihgt]");
+  std::ofstream(file) << text;
+  try {
+    load_scenario(file);
+    FAIL() << "accepted an unknown joint";
+  } catch (const ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("hand_rihgt"), std::string::npos) << what;
+    EXPECT_NE(what.find("elbow_left"), std::string::npos) << what;  // the allowed names
+  }
 }
 
 }  // namespace

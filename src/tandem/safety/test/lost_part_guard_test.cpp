@@ -96,21 +96,34 @@ TEST_F(LostPartGuardTest, StaleDataIsGuardedFromTheLastFreshState) {
   EXPECT_EQ(g.guarded_parts(), model::kBodyParts);
   EXPECT_NEAR(part_of(out, BodyPart::torso).capsule.radius,
               human.part_radius(BodyPart::torso) + 0.192, 1e-12);
-  // At exactly stale_age the data still counts as fresh.
+  // At exactly stale_age the data counts as fresh again; stale (not lost) parts kept their
+  // filters, so they are tracked as before at once, with no settling.
   EXPECT_EQ(g.update(body(2.1, 0.1, false), 2.1, out), Status::ok);
+  EXPECT_EQ(part_of(out, BodyPart::torso).capsule.radius, human.part_radius(BodyPart::torso));
+  EXPECT_EQ(part_of(out, BodyPart::torso).radius_rate, 0.0);
 }
 
-// 1.2 m of growth takes 0.75 s at 1.6 m/s: at 0.74 s of age the person is known, at 0.76 s not;
-// seen again, the hand is tracked again.
+// 3.5 m of growth takes 2.1875 s at 1.6 m/s: at 2.17 s of age the person is known, at 2.2 s not.
 TEST_F(LostPartGuardTest, GrowthBeyondTheLimitMakesThePersonUnknownUntilSeenAgain) {
   LostPartGuard g;
   model::HumanBody out;
   ASSERT_EQ(g.update(body(1.0, 0.0, false), 1.0, out), Status::ok);
-  EXPECT_EQ(g.update(body(1.74, 0.0, true), 1.74, out), Status::limited);
-  EXPECT_EQ(g.update(body(1.76, 0.0, true), 1.76, out), Status::fault);
-  EXPECT_NEAR(g.max_growth(), 1.6 * 0.76, 1e-12);
-  EXPECT_EQ(g.update(body(3.0, 0.0, true), 3.0, out), Status::fault);  // still lost
-  EXPECT_EQ(g.update(body(3.1, 0.01, false), 3.1, out), Status::ok);
+  EXPECT_EQ(g.update(body(3.17, 0.0, true), 3.17, out), Status::limited);
+  EXPECT_EQ(g.update(body(3.2, 0.0, true), 3.2, out), Status::fault);
+  EXPECT_NEAR(g.max_growth(), 1.6 * 2.2, 1e-12);
+  EXPECT_EQ(g.update(body(4.0, 0.0, true), 4.0, out), Status::fault);  // still lost
+  // Seen again: the person is known, the hand where it is seen (grown by 1.6 x 0.01 s) but
+  // settling for 0.2 s (its restarted velocity not trusted: static, approaching at 1.6 m/s).
+  const model::HumanBody back = body(4.1, 0.01, false);
+  EXPECT_EQ(g.update(back, 4.1, out), Status::limited);
+  const auto& h = part_of(out, BodyPart::hand_right);
+  EXPECT_TRUE(h.guarded);
+  EXPECT_EQ(h.capsule.a, part_of(back, BodyPart::hand_right).capsule.a);
+  EXPECT_NEAR(h.capsule.radius, human.part_radius(BodyPart::hand_right) + 0.016, 1e-12);
+  EXPECT_EQ(h.radius_rate, 1.6);
+  EXPECT_EQ(g.guarded_parts(), 1);
+  EXPECT_EQ(g.update(body(4.29, 0.01, false), 4.29, out), Status::limited);
+  EXPECT_EQ(g.update(body(4.31, 0.01, false), 4.31, out), Status::ok);
   EXPECT_FALSE(part_of(out, BodyPart::hand_right).guarded);
   // A smaller limit and speed, as parameters.
   LostPartParams p;
