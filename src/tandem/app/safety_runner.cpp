@@ -63,18 +63,18 @@ struct RunStats {
   long constrained_cycles = 0;   ///< cycles with an active barrier (cbf) or a slowed speed (ssm)
   double fused_error_rms = 0.0;  ///< fused joint positions against the truth, m
   double fused_error_max = 0.0;
-  double occluded_error_max = 0.0;  ///< same, while one camera is occluded
-  double lost_speed_max = 0.0;      ///< tip speed 0.5 s after both cameras lost the person, m/s
-  double speed_before_lost = 0.0;   ///< tip speed in the 0.5 s before they lose the person, m/s
-  long unknown_missed = 0;          ///< cycles both cameras were blind but the person "known"
-  long protective_stops = 0;        ///< SSM red-zone cycles
+  double occluded_error_max = 0.0;     ///< same, while one camera is occluded
+  double lost_speed_max = 0.0;         ///< tip speed 0.5 s after both cameras lost the person, m/s
+  double speed_before_lost = 0.0;      ///< tip speed in the 0.5 s before they lose the person, m/s
+  long unknown_missed = 0;             ///< cycles both cameras were blind but the person "known"
+  long protective_stops = 0;           ///< SSM red-zone cycles
   double min_hand_clearance = kInf;    ///< true clearance to the reaching hand and forearm, m
   double min_clearance_mujoco = kInf;  ///< MuJoCo's robot/tool geoms to the true person, m
-  long guarded_cycles = 0;        ///< cycles with a body part guarded by its grown capsule
-  long guard_unknown_cycles = 0;  ///< cycles the guard's growth limit made the person unknown
-  double max_growth = 0.0;        ///< largest growth of a guarded part, m
-  double t_min_clearance = 0.0;     ///< s, when the closest approach happened
-  JointVec q_at_min;                ///< robot at the closest approach
+  long guarded_cycles = 0;             ///< cycles with a body part guarded by its grown capsule
+  long guard_unknown_cycles = 0;       ///< cycles the guard's growth limit made the person unknown
+  double max_growth = 0.0;             ///< largest growth of a guarded part, m
+  double t_min_clearance = 0.0;        ///< s, when the closest approach happened
+  JointVec q_at_min;                   ///< robot at the closest approach
   std::array<Vec3, model::kSkeletonJoints> human_at_min{};
   bool feasible() const { return infeasible_cycles == 0; }
 };
@@ -171,8 +171,7 @@ class SafetyRun final : public sim::CellController {
     const model::HumanModel& seen_model = alive >= cameras ? seen_model_ : seen_model_one_camera_;
     // Lost or stale parts keep their last capsule, grown at the worst-case human speed (issue
     // 15); past the growth limit the person is unknown.
-    const bool built =
-        usable_body(model::build_human_body(seen_model, seen, &motion, seen_raw_));
+    const bool built = usable_body(model::build_human_body(seen_model, seen, &motion, seen_raw_));
     const Status guarded = guard_.update(seen_raw_, t, seen_body_);
     const bool known = usable(tracking) && built && usable_body(guarded);
     if (guard_.guarded_parts() > 0) ++stats_.guarded_cycles;
@@ -263,8 +262,8 @@ class SafetyRun final : public sim::CellController {
     const JointVec q_true = cell.true_q();
     truth_body_.update(q_true, JointVec::Zero(kin_.dof()));
     double clearance = kInf, hand_clearance = kInf;
-    const auto hand = static_cast<std::size_t>(
-        model::index(s_.person.right_hand ? model::BodyPart::hand_right : model::BodyPart::hand_left));
+    const auto hand = static_cast<std::size_t>(model::index(
+        s_.person.right_hand ? model::BodyPart::hand_right : model::BodyPart::hand_left));
     for (int k = 0; k < truth_body_.size(); ++k)
       for (std::size_t j = 0; j < true_body_.parts.size(); ++j) {
         const auto& part = true_body_.parts[j];
@@ -599,11 +598,12 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
     r.metrics.push_back({n + "_guarded_cycles",
                          n + ": cycles with a body part guarded by its grown capsule, all runs",
                          static_cast<double>(m.guarded_cycles), ""});
-    r.metrics.push_back({n + "_guard_unknown_cycles",
-                         n + ": cycles a guarded part grew past the limit (person unknown), all runs",
-                         static_cast<double>(m.guard_unknown_cycles), ""});
-    r.metrics.push_back({n + "_max_growth_mm", n + ": largest growth of a guarded part",
-                         1e3 * m.max_growth, "mm"});
+    r.metrics.push_back(
+        {n + "_guard_unknown_cycles",
+         n + ": cycles a guarded part grew past the limit (person unknown), all runs",
+         static_cast<double>(m.guard_unknown_cycles), ""});
+    r.metrics.push_back(
+        {n + "_max_growth_mm", n + ": largest growth of a guarded part", 1e3 * m.max_growth, "mm"});
     r.metrics.push_back({n + "_min_clearance_feasible_mm",
                          n + ": smallest clearance in runs without infeasible cycles",
                          m.feasible_runs > 0 ? 1e3 * m.min_clearance_feasible : NAN, "mm"});
@@ -743,11 +743,11 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
                   tr.t.size());
     for (std::size_t k = 0; k < tr.t.size(); ++k) {
       log.new_row();
-      const double row[] = {tr.t[k],          tr.clearance[k], tr.clearance_est[k],
-                            tr.clearance_mujoco[k], tr.rate[k], tr.cycles[k],
-                            tr.mode[k],       tr.hand_error[k], tr.guarded[k],
-                            tr.tip[k].x(),    tr.tip[k].y(),   tr.tip[k].z(),
-                            tr.ref[k].x(),    tr.ref[k].y(),   tr.ref[k].z()};
+      const double row[] = {
+          tr.t[k],       tr.clearance[k], tr.clearance_est[k], tr.clearance_mujoco[k],
+          tr.rate[k],    tr.cycles[k],    tr.mode[k],          tr.hand_error[k],
+          tr.guarded[k], tr.tip[k].x(),   tr.tip[k].y(),       tr.tip[k].z(),
+          tr.ref[k].x(), tr.ref[k].y(),   tr.ref[k].z()};
       for (std::size_t c = 0; c < std::size(row); ++c) log.set(c, row[c]);
     }
     log.write_csv(r.folder / fmt::format("trace-{}.csv", n));
@@ -794,10 +794,10 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   }
   write_text_file(r.folder / "summary.json", r.to_json().dump(2) + "\n");
 
-  std::string table = fmt::format(
-      "{:<16} {:>9} {:>11} {:>10} {:>9} {:>9} {:>8} {:>9} {:>10} {:>7} {:>8}\n", "method",
-      "min [mm]", "MuJoCo [mm]", "hand [mm]", "feas [mm]", "<Ds [s]", "cycles", "dev [mm]",
-      "infeasible", "stops", "guarded");
+  std::string table =
+      fmt::format("{:<16} {:>9} {:>11} {:>10} {:>9} {:>9} {:>8} {:>9} {:>10} {:>7} {:>8}\n",
+                  "method", "min [mm]", "MuJoCo [mm]", "hand [mm]", "feas [mm]", "<Ds [s]",
+                  "cycles", "dev [mm]", "infeasible", "stops", "guarded");
   for (const auto& m : summaries)
     table += fmt::format(
         "{:<16} {:>9.1f} {:>11.1f} {:>10.1f} {:>9.1f} {:>9.2f} {:>8.2f} {:>9.1f} {:>10} {:>7} "

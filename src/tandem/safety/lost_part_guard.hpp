@@ -27,9 +27,9 @@
 /// Re-acquired parts settle: the fusion restarts a joint that comes back after being lost
 /// (invalid) at its measurement with zero velocity, so for `settle_time` after a part whose
 /// joints were lost is fresh again its velocity is not trusted (a part that was only stale keeps
-/// its filter and is trusted at once): the part is its fresh capsule (grown by v_max × its small data age), static, with
-/// radius_rate = v_max, i.e. the barrier assumes it approaches at the worst-case speed (a hand
-/// that reappears mid-reach next to a robot that waited for it).
+/// its filter and is trusted at once): the part is its fresh capsule (grown by v_max × its small
+/// data age), static, with radius_rate = v_max, i.e. the barrier assumes it approaches at the
+/// worst-case speed (a hand that reappears mid-reach next to a robot that waited for it).
 
 #include <array>
 
@@ -103,7 +103,7 @@ class LostPartGuard {
   std::array<model::BodyCapsule, model::kBodyParts> anchor_{};
   std::array<double, model::kBodyParts> measured_at_{};  ///< s, t_meas of each anchor
   std::array<bool, model::kBodyParts> has_anchor_{};
-  std::array<bool, model::kBodyParts> was_lost_{};  ///< unusable since it was last fresh
+  std::array<bool, model::kBodyParts> was_lost_{};        ///< unusable since it was last fresh
   std::array<double, model::kBodyParts> settle_until_{};  ///< s, end of a re-acquired settle
   int guarded_ = 0;
   double growth_ = 0.0;

@@ -88,8 +88,7 @@ MujocoClearance::~MujocoClearance() {
   if (m_) mj_deleteModel(m_);
 }
 
-double MujocoClearance::distance(const JointVec& q,
-                                 const model::SkeletonFrame& person) noexcept {
+double MujocoClearance::distance(const JointVec& q, const model::SkeletonFrame& person) noexcept {
   if (q.size() < dof_ || !q.head(dof_).allFinite()) return kNaN;
   for (int j = 0; j < dof_; ++j) d_->qpos[qpos_adr_[static_cast<std::size_t>(j)]] = q[j];
   // Person capsules: mocap pose = axis midpoint, local z along the bone; size at run time.

@@ -53,11 +53,11 @@ class MujocoClearance {
   mjData_* d_ = nullptr;
   int dof_ = 0;
   double margin_ = 0.5;
-  std::vector<double> radius_;      ///< per body part (m)
-  std::vector<int> robot_geoms_;    ///< geoms on the robot's bodies (links, F/T, tool)
-  std::vector<int> person_geoms_;   ///< one capsule per body part
-  std::vector<int> person_mocap_;   ///< mocap index per body part
-  std::vector<int> qpos_adr_;       ///< of the first dof joints
+  std::vector<double> radius_;           ///< per body part (m)
+  std::vector<int> robot_geoms_;         ///< geoms on the robot's bodies (links, F/T, tool)
+  std::vector<int> person_geoms_;        ///< one capsule per body part
+  std::vector<int> person_mocap_;        ///< mocap index per body part
+  std::vector<int> qpos_adr_;            ///< of the first dof joints
   std::vector<unsigned char> contacts_;  ///< mjMAXCONPAIR mjContact, reused
   int unsupported_ = 0;
 };

@@ -78,8 +78,8 @@ TEST(SafetyRunner, TrackedPersonKeepsTheDistanceThroughTheReach) {
 }
 
 // Acceptance (issue 6): one camera occluded for 2 s. The fused error while it is blind is
-// reported, and the larger single-camera margin keeps D_s - 1 cm through it; with the two-camera
-// margin throughout, the same people come closer.
+// reported, and the larger single-camera margin keeps D_s - 1 cm through it; so does the
+// two-camera margin now that stale joints are guarded (issue 15).
 TEST(SafetyRunner, OneCameraOccludedKeepsTheDistanceWithTheLargerMargin) {
   Scenario s = scenario("safety-occlusion.yaml");
   s.safety.methods = {"cbf"};
@@ -93,9 +93,14 @@ TEST(SafetyRunner, OneCameraOccludedKeepsTheDistanceWithTheLargerMargin) {
   EXPECT_LT(with.metric("occluded_error_max_mm"), 300.0);
   EXPECT_GE(with.metric("cbf_min_clearance_mm"), 1e3 * ds - 10.0);
   EXPECT_TRUE(with.passed()) << (with.failed_checks.empty() ? "" : with.failed_checks.front());
+  // Before the lost-part guard (issue 15) the two-camera margin throughout let these people
+  // come closer; now the joints the lone camera misses for more than stale_age are guarded by
+  // their grown capsules, and the check holds with the two-camera margin too (133.5 mm vs
+  // 90.6 mm with the larger one, measured: docs/safety-barriers.md).
   s.safety.single_camera_margin = s.safety.tracking_margin;
   const RunResult without = run_safety(s, o);
-  EXPECT_LT(without.metric("cbf_min_clearance_mm"), with.metric("cbf_min_clearance_mm") - 5.0);
+  EXPECT_GE(without.metric("cbf_min_clearance_mm"), 1e3 * ds - 10.0);
+  EXPECT_GT(without.metric("cbf_guarded_cycles"), 0);
 }
 
 // Acceptance (issue 6): both cameras lost, the person is unknown and the robot stops.

@@ -87,7 +87,8 @@ TEST(MujocoClearance, MeasuresTheToolsRealShapes) {
   MujocoClearance mj(cell.mjcf(), f.robot.dof(), f.human, 0.5);
   const model::Kinematics kin(f.robot);
   const JointVec q = f.robot.home;
-  const Pose X_tool = kin.fk_link(q, f.robot.dof() - 1) * f.robot.flange * f.robot.flange_to_tool_mount();
+  const Pose X_tool =
+      kin.fk_link(q, f.robot.dof() - 1) * f.robot.flange * f.robot.flange_to_tool_mount();
   const double r_hand = f.human.part_radius(BodyPart::hand_right);
   // Only the right hand is seen: a capsule parallel to the tool's y axis, beside the housing.
   model::SkeletonFrame person;
