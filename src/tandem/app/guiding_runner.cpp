@@ -12,6 +12,7 @@
 #include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/run_folder.hpp"
 #include "tandem/app/svg_plot.hpp"
+#include "tandem/interaction/passivity_monitor.hpp"
 #include "tandem/interaction/walkthrough.hpp"
 #include "tandem/sim/cell.hpp"
 
@@ -20,6 +21,9 @@ namespace tandem::app {
 namespace {
 
 constexpr double kZeroCrossingBand = 0.005;  // m/s
+// Tank books per period: T − T_prev = stored − drawn up to the rounding of two additions on
+// energies ≤ T̄ (a few 1e-15 J for the 5 J tank).
+constexpr double kBookTolerance = 1e-12;  // J
 
 /// The whole guided task as one cell component at the control rate.
 class GuidingProgram : public sim::CellController {
@@ -35,11 +39,13 @@ class GuidingProgram : public sim::CellController {
     const auto n = static_cast<std::size_t>(s.duration / period) + 16;
     for (auto* v : {&run_.t, &run_.velocity, &run_.psi, &run_.psi_velocity, &run_.psi_acceleration, &run_.detected, &run_.inertia, &run_.tank,
                     &run_.baseline_index, &run_.force, &run_.stiffness, &run_.tcp_x, &run_.tcp_y, &run_.tcp_z,
-                    &run_.intent_x, &run_.intent_y, &run_.intent_z})
+                    &run_.intent_x, &run_.intent_y, &run_.intent_z, &run_.port_force, &run_.port_velocity,
+                    &run_.port_energy, &run_.storage, &run_.passivity_margin, &run_.force_norm})
       v->reserve(n);
     const auto& tank = s.guiding.controller.stability.adaptation.tank;
     run_.metrics.tank_floor = tank.min_energy;
     run_.metrics.min_tank_energy = passive() ? tank.initial_state * tank.initial_state / 2 : 0.0;
+    tank0_ = passive() ? tank.initial_state * tank.initial_state / 2 : 0.0;
     for (int j = 0; j < 3; ++j) axes_[j] = s.guiding.controller.admittance.axes_enabled[j] > 0.5;
   }
   double period() const override { return period_; }
@@ -51,6 +57,8 @@ class GuidingProgram : public sim::CellController {
     const Wrench ft = cell.read_ft();
     if (first_) {
       controller_.reset(st.q, ft);
+      monitor_.reset(Vec6::Zero(), s_.guiding.controller.admittance.inertia, tank0_);
+      last_tank_ = tank0_;
       first_ = false;
     }
     // The person paces the task by how well the robot follows.
@@ -73,6 +81,31 @@ class GuidingProgram : public sim::CellController {
     last_x_ = x;
     have_last_ = true;
     const auto& so = out.stability;
+    if (out.trip != interaction::InterlockTrip::none && run_.metrics.first_trip.empty())
+      run_.metrics.first_trip = std::string(interaction::to_string(out.trip));
+    // Eq. (3.24) from the port signals: the wrench the admittance was given (none while it
+    // holds), its velocity over the step, the inertia of the step, the tank after it.
+    // Only the enabled DOFs are the port: after a sync the admittance state carries the robot's
+    // motion on the others too, which the next step drops (they hold their reference).
+    const Vec6& enabled = s_.guiding.controller.admittance.axes_enabled;
+    const Vec6 F_port = out.guiding ? Vec6(out.sensing.wrench_tcp_W.cwiseProduct(enabled)) : Vec6::Zero();
+    const Vec6 v_port = out.admittance.velocity.cwiseProduct(enabled);
+    const double T_now = passive() ? so.tank_energy : 0.0;
+    const bool holds = monitor_.add(F_port, v_port, so.inertia, T_now, period_);
+    // Limited while guiding: IK or the joint limiter could not follow, the admittance was synced.
+    if (out.guiding && out.status == Status::limited) {
+      ++run_.metrics.follow_limited_periods;
+      if (run_.metrics.first_passivity_violation < 0) run_.metrics.last_follow_limited_before_violation = t;
+    }
+    if (!holds && run_.metrics.first_passivity_violation < 0) run_.metrics.first_passivity_violation = t;
+    if (passive()) {
+      // The tank's own books (issue 15): what changed is what was stored minus what was drawn;
+      // a draw that came back limited is an Algorithm 1 plan the tank could not pay.
+      if (std::abs(T_now - last_tank_ - (so.tank_stored - so.tank_drawn)) > kBookTolerance) ++run_.metrics.book_errors;
+      if (so.tank_limited) ++run_.metrics.limited_draws;
+      if (so.step_scaled) ++run_.metrics.scaled_steps;
+      last_tank_ = T_now;
+    }
     if (passive() && out.guiding) run_.metrics.min_tank_energy = std::min(run_.metrics.min_tank_energy, so.tank_energy);
     if (so.detected && run_.metrics.first_detection < 0) run_.metrics.first_detection = t;
     run_.metrics.max_inertia = std::max(run_.metrics.max_inertia, so.inertia.head<3>().maxCoeff());
@@ -118,6 +151,12 @@ class GuidingProgram : public sim::CellController {
     run_.intent_x.push_back(target.x());
     run_.intent_y.push_back(target.y());
     run_.intent_z.push_back(target.z());
+    run_.port_force.push_back(F_port.head<3>().dot(axis));
+    run_.force_norm.push_back(out.sensing.wrench_tcp_W.head<3>().norm());
+    run_.port_velocity.push_back(v_port.head<3>().dot(axis));
+    run_.port_energy.push_back(monitor_.port_energy());
+    run_.storage.push_back(monitor_.storage());
+    run_.passivity_margin.push_back(monitor_.margin());
   }
 
   bool done() const { return done_; }
@@ -132,7 +171,12 @@ class GuidingProgram : public sim::CellController {
     m.force_rms = force_.rms();
     m.tracking_error_rms = tracking_.rms();
     m.adaptations = controller_.stability().adaptations();
+    m.passivity_violations = monitor_.violations();
+    m.passivity_worst_margin = monitor_.samples() > 0 ? monitor_.worst_margin() : 0.0;
+    m.passivity_tolerance = monitor_.tolerance();
+    m.port_energy = monitor_.port_energy();
     m.fault_events = static_cast<long>(controller_.event_count());
+    if (controller_.stored_events() > 0) m.first_fault_time = controller_.event(0).time;
     for (std::size_t i = 0; i < controller_.stored_events() && i < 5; ++i)
       m.first_faults += fmt::format("{}{} at {:.3f} s", i ? ", " : "", interaction::to_string(controller_.event(i).event),
                                     controller_.event(i).time);
@@ -152,6 +196,8 @@ class GuidingProgram : public sim::CellController {
   bool axes_[3] = {true, true, true};
   std::vector<double> velocity_[3];
   Accumulator force_, tracking_;
+  interaction::PassivityMonitor monitor_;
+  double tank0_ = 0, last_tank_ = 0;
   double tau_ = 0;
   bool first_ = true, done_ = false, have_last_ = false;
   Vec3 last_x_{Vec3::Zero()};
@@ -209,6 +255,16 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
       {"adaptations", "adaptations (inertia increases / baseline raises)", static_cast<double>(m.adaptations), ""},
       {"max_inertia", "largest translational inertia", m.max_inertia, "kg"},
       {"min_tank_energy", "lowest tank energy (passive method)", m.min_tank_energy, "J"},
+      {"passivity_violations", "periods violating eq. 3.24 (port energy >= dH + dT)", static_cast<double>(m.passivity_violations), ""},
+      {"passivity_worst_margin_j", "smallest margin of eq. 3.24 over the periods", m.passivity_worst_margin, "J"},
+      {"passivity_tolerance_j", "tolerance of the eq. 3.24 check (rounding)", m.passivity_tolerance, "J"},
+      {"port_energy_j", "energy in through the admittance port", m.port_energy, "J"},
+      {"first_passivity_violation_s", "first period violating eq. 3.24 (-1: none)", m.first_passivity_violation, "s"},
+      {"follow_limited_periods", "guiding periods with status limited (IK / joint limiter sync, or speed clamp)", static_cast<double>(m.follow_limited_periods), ""},
+      {"last_follow_limited_before_violation_s", "last such period up to the first violation (-1: none)", m.last_follow_limited_before_violation, "s"},
+      {"tank_limited_draws", "tank draws that came back limited (passive)", static_cast<double>(m.limited_draws), ""},
+      {"scaled_steps", "inertia steps scaled: velocity above the bound (passive)", static_cast<double>(m.scaled_steps), ""},
+      {"tank_book_errors", "periods whose tank change is not stored - drawn (passive)", static_cast<double>(m.book_errors), ""},
       {"oscillation_episodes", fmt::format("oscillation episodes (> 5 Hz, {:g} m/s RMS)", s.guiding.oscillation_level), static_cast<double>(m.episodes.size()), ""},
       {"first_oscillation_onset_s", "first oscillation: onset", first_onset, "s"},
       {"first_oscillation_duration_s", "first oscillation: onset to non-oscillating", first_settle, "s"},
@@ -223,8 +279,15 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
   };
   if (s.guiding.task.task != "push" && !m.completed)
     r.failed_checks.push_back(fmt::format("the task was not completed within {:g} s", s.duration));
-  if (s.guiding.controller.stability.method == "passive" && m.min_tank_energy < m.tank_floor)
-    r.failed_checks.push_back(fmt::format("tank energy {:.4f} J below delta {:g} J", m.min_tank_energy, m.tank_floor));
+  const std::string& method_name = s.guiding.controller.stability.method;
+  // The baselines change M without a tank: eq. (3.24) is reported for them, not required.
+  if ((method_name == "passive" || method_name == "none") && m.passivity_violations > 0)
+    r.failed_checks.push_back(fmt::format("eq. 3.24 violated in {} periods (worst margin {:.3g} J, tolerance {:.3g} J)",
+                                          m.passivity_violations, m.passivity_worst_margin, m.passivity_tolerance));
+  if (method_name == "passive" && m.limited_draws > 0)
+    r.failed_checks.push_back(fmt::format("{} tank draws came back limited (an Algorithm 1 step or a sync the tank could not pay)", m.limited_draws));
+  if (method_name == "passive" && m.book_errors > 0)
+    r.failed_checks.push_back(fmt::format("{} periods in which the tank changed by more or less than stored - drawn", m.book_errors));
   if (m.fault_events > 0)
     r.failed_checks.push_back(fmt::format("{} controller fault events (first: {})", m.fault_events, m.first_faults));
   if (s.checks.max_oscillation_time > 0 && longest > s.checks.max_oscillation_time)
@@ -236,14 +299,16 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
   write_text_file(r.folder / "config.yaml", std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
   write_text_file(r.folder / "summary.json", r.to_json().dump(2) + "\n");
   SignalLog log({"t", "velocity", "psi", "psi_velocity_term", "psi_acceleration_term", "detected", "inertia", "tank_energy", "baseline_index", "force",
-                 "arm_stiffness", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z"},
+                 "arm_stiffness", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z", "port_force", "port_velocity",
+                 "port_energy", "storage", "passivity_margin"},
                 run.t.size() / 2 + 2);
   const long every = std::max(1L, std::lround(s.controller_rate / s.record_rate));
   for (std::size_t i = 0; i < run.t.size(); i += static_cast<std::size_t>(every)) {
     log.new_row();
     const double row[] = {run.t[i], run.velocity[i], run.psi[i], run.psi_velocity[i], run.psi_acceleration[i], run.detected[i], run.inertia[i], run.tank[i],
                           run.baseline_index[i], run.force[i], run.stiffness[i], run.tcp_x[i], run.tcp_y[i],
-                          run.tcp_z[i], run.intent_x[i], run.intent_y[i], run.intent_z[i]};
+                          run.tcp_z[i], run.intent_x[i], run.intent_y[i], run.intent_z[i], run.port_force[i], run.port_velocity[i],
+                          run.port_energy[i], run.storage[i], run.passivity_margin[i]};
     for (std::size_t c = 0; c < std::size(row); ++c) log.set(c, row[c]);
   }
   log.write_csv(r.folder / "signals.csv");

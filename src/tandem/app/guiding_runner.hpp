@@ -23,18 +23,41 @@ struct GuidingMetrics {
   double max_inertia = 0;        ///< kg, largest translational inertia reached
   double min_tank_energy = 0;    ///< J over every control period (passive; else 0)
   double tank_floor = 0;         ///< δ, J
+  /// Passivity of the admittance port with its tank, eq. (3.24), checked at every control period
+  /// from the logged port signals (interaction/passivity_monitor.hpp); the tank term is 0 for
+  /// the methods without a tank.
+  long passivity_violations = 0;
+  double passivity_worst_margin = 0;  ///< J, min over the periods of E_in − ΔH − ΔT
+  double passivity_tolerance = 0;     ///< J, the tolerance at the end of the run
+  double port_energy = 0;             ///< J, E_in = Σ Fᵀẋ Δt at the end of the run
+  double first_passivity_violation = -1;  ///< s, −1: none
+  /// Guiding periods with status `limited`: the robot could not follow the admittance (IK failure
+  /// or the joint limiter; the controller then syncs the admittance to what was commanded, a
+  /// velocity change that does not pass through the port) or the admittance's speed clamp hit;
+  /// and the last such period up to the first violation of eq. (3.24).
+  long follow_limited_periods = 0;
+  double last_follow_limited_before_violation = -1;  ///< s, −1: none
+  long limited_draws = 0;   ///< passive: tank draws that came back `limited` (plan not paid)
+  long scaled_steps = 0;    ///< passive: increases scaled because the velocity exceeded X̄
+  long book_errors = 0;     ///< passive: periods with T − T_prev ≠ stored − drawn (beyond 1e-12 J)
   std::vector<OscillationEpisode> episodes;  ///< high-frequency oscillation of the TCP velocity
   double first_detection = -1;   ///< s: first debounced ψ > ε (−1: none)
   long fault_events = 0;         ///< controller events (interlock trips, bad readings, IK failures)
   std::string first_faults;      ///< the first few, "kind at t s"
+  double first_fault_time = -1;  ///< s (controller clock), −1: none
+  std::string first_trip;        ///< the first interlock trip's kind (max_force, motion_without_force…)
   double wall_time = 0, sim_time = 0;
 };
 
 struct GuidingRun {
   GuidingMetrics metrics;
   // 1 kHz traces for plots (t, velocity along the main axis, ψ, flag, inertia, tank, index, force).
+  std::vector<double> force_norm;  ///< N, ‖F‖ of the contact-force estimate (what the interlock sees)
   std::vector<double> t, velocity, psi, psi_velocity, psi_acceleration, detected, inertia, tank, baseline_index, force, stiffness;
   std::vector<double> tcp_x, tcp_y, tcp_z, intent_x, intent_y, intent_z;
+  /// Port of the admittance (world frame, the main axis of the task): wrench given to it and
+  /// its velocity; E_in, the storage H = ½ ẋᵀMẋ and the margin of eq. (3.24), all J.
+  std::vector<double> port_force, port_velocity, port_energy, storage, passivity_margin;
   std::vector<Vec3> dot;         ///< laser_tracking: the dot on the sphere during the path phase
   std::vector<Vec3> drawn_path;  ///< laser_tracking: the path drawn on the sphere
 };

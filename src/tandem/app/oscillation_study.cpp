@@ -53,6 +53,38 @@ Scenario with_mode(Scenario s, int mode, double eps) {
   return s;
 }
 
+/// A run of the adaptive modes that failed: its trace (every 5 ms) goes to `file`, and one line
+/// says what the loop did before the fault (is it the energy budget?).
+std::string failed_run_trace(const GuidingRun& run, const std::filesystem::path& file, double eps) {
+  std::ofstream f(file);
+  f << "t,force_norm,velocity,psi,detected,inertia,tank_energy,arm_stiffness\n";
+  for (std::size_t i = 0; i < run.t.size(); i += 5)
+    f << fmt::format("{:.3f},{:.4f},{:.5f},{:.5f},{},{:.4f},{:.5f},{:.1f}\n", run.t[i], run.force_norm[i], run.velocity[i], run.psi[i],
+                     run.detected[i], run.inertia[i], run.tank[i], run.stiffness[i]);
+  const auto& m = run.metrics;
+  const double tf = m.first_fault_time >= 0 ? m.first_fault_time : (run.t.empty() ? 0.0 : run.t.back());
+  double psi_max = 0, force_max = 0, tank_min = 1e300, stiff_max = 0;
+  for (std::size_t i = 0; i < run.t.size() && run.t[i] <= tf + 1e-9; ++i) {
+    tank_min = std::min(tank_min, run.tank[i]);
+    if (run.t[i] < tf - 1.0) continue;
+    psi_max = std::max(psi_max, run.psi[i]);
+    force_max = std::max(force_max, run.force_norm[i]);
+    stiff_max = std::max(stiff_max, run.stiffness[i]);
+  }
+  int before = 0;
+  double longest = 0;
+  for (const auto& e : m.episodes)
+    if (e.onset < tf) {
+      ++before;
+      longest = std::max(longest, std::min(e.end, tf) - e.onset);
+    }
+  return fmt::format("{}{}; in the last 1 s: max psi {:.3g} (eps {:.3g}), max |F| {:.3g} N, arm stiffness up to {:.0f} N/m; "
+                     "{} adaptations, M up to {:.2f} kg, tank never below {:.3f} J; {} oscillation episodes before (longest {:.2f} s)",
+                     m.first_faults.empty() ? "not completed" : m.first_faults,
+                     m.first_trip.empty() ? "" : " (" + m.first_trip + ")", psi_max, eps, force_max, stiff_max,
+                     m.adaptations, m.max_inertia, tank_min, before, longest);
+}
+
 double mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
@@ -92,39 +124,57 @@ StudyResult run_oscillation_study(const StudyOptions& o) {
 
   // 2.-4. The population in every mode of both tasks.
   const auto people = make_population(o.operators, o.seed);
-  const int total = o.operators * 5 + 4;
+  result.folder = make_run_folder(o.runs_root, "study-oscillations");
+  std::filesystem::create_directories(result.folder / "failed_runs");
+  std::vector<std::string> failures;  // the adaptive modes' failed runs, with what the loop did
+  const auto run_one = [&](const Scenario& sc, int op, const char* task, int mode) {
+    const GuidingRun g = simulate_guiding(sc);
+    const double eps = sc.guiding.controller.stability.index.threshold;
+    if (mode != 3 && (!g.metrics.completed || g.metrics.fault_events > 0)) {
+      const std::string name = fmt::format("{}-op{:02d}-mode{}.csv", task, op, mode);
+      failures.push_back(fmt::format("{} operator {} mode {}: {} (failed_runs/{})", task, op, mode,
+                                     failed_run_trace(g, result.folder / "failed_runs" / name, eps), name));
+    }
+    result.runs.push_back({op, task, mode, g.metrics});
+  };
+  const int total = o.operators * 5 + 5;
   ProgressBar bar("study oscillations", o.progress);
   int done = 0;
   for (const auto& op : people) {
     for (int mode : {1, 2, 3}) {
-      result.runs.push_back({op.id, "laser_tracking", mode, simulate_guiding(with_mode(with_operator(laser, op), mode, result.threshold)).metrics});
+      run_one(with_mode(with_operator(laser, op), mode, result.threshold), op.id, "laser_tracking", mode);
       bar.update(double(++done) / total);
     }
     for (int mode : {1, 3}) {
-      result.runs.push_back({op.id, "brushing", mode, simulate_guiding(with_mode(with_operator(brushing, op), mode, result.threshold)).metrics});
+      run_one(with_mode(with_operator(brushing, op), mode, result.threshold), op.id, "brushing", mode);
       bar.update(double(++done) / total);
     }
   }
-  // 5. The three methods (and none) on the push operator.
+  // 5. The three methods (and none) on the push operator; the passive one with both tank draws.
   std::vector<std::pair<std::string, GuidingRun>> comparison;
-  for (const char* method : {"none", "passive", "vibration_index", "fft_index"}) {
+  for (const char* method : {"none", "passive", "passive_worst_case", "vibration_index", "fft_index"}) {
     Scenario s = push;
-    s.guiding.controller.stability.method = method;
+    const std::string name = method;
+    s.guiding.controller.stability.method = name.rfind("passive", 0) == 0 ? "passive" : name;
+    s.guiding.controller.stability.adaptation.tank_draw = name == "passive_worst_case" ? "worst_case" : "actual";
     comparison.emplace_back(method, simulate_guiding(s));
     bar.update(double(++done) / total);
   }
   bar.finish();
 
   // Tables.
-  result.folder = make_run_folder(o.runs_root, "study-oscillations");
   std::ofstream csv(result.folder / "study.csv");
   csv << "operator,task,mode,completed,completion_time_s,zero_crossings,force_rms,tracking_error_rms_mm,adaptations,"
-         "max_inertia,min_tank_energy,fault_events\n";
+         "max_inertia,min_tank_energy,fault_events,first_faults,passivity_violations,passivity_worst_margin_j,"
+         "tank_limited_draws,scaled_steps,tank_book_errors,first_passivity_violation_s,follow_limited_periods,"
+         "last_follow_limited_before_violation_s\n";
   for (const auto& r : result.runs) {
     const auto& m = r.metrics;
-    csv << fmt::format("{},{},{},{},{:.4f},{},{:.4f},{:.4f},{},{:.4f},{:.4f},{}\n", r.op, r.task, r.mode, m.completed ? 1 : 0,
-                       m.completion_time, m.zero_crossings, m.force_rms, 1e3 * m.tracking_error_rms, m.adaptations,
-                       m.max_inertia, m.min_tank_energy, m.fault_events);
+    csv << fmt::format("{},{},{},{},{:.4f},{},{:.4f},{:.4f},{},{:.4f},{:.4f},{},\"{}\",{},{:.6g},{},{},{},{:.3f},{},{:.3f}\n", r.op, r.task, r.mode,
+                       m.completed ? 1 : 0, m.completion_time, m.zero_crossings, m.force_rms, 1e3 * m.tracking_error_rms,
+                       m.adaptations, m.max_inertia, m.min_tank_energy, m.fault_events, m.first_faults,
+                       m.passivity_violations, m.passivity_worst_margin, m.limited_draws, m.scaled_steps, m.book_errors,
+                       m.first_passivity_violation, m.follow_limited_periods, m.last_follow_limited_before_violation);
   }
   std::string& out = result.table;
   out += fmt::format("Simulated user study, thesis sec. 3.5.1-3.5.2: {} operators (seed {}), KUKA LWR 4+ cell\n",
@@ -166,24 +216,65 @@ StudyResult run_oscillation_study(const StudyOptions& o) {
     }
     int incomplete = 0, faults = 0;
     double min_tank = 1e9;
+    std::map<int, int> failed, nonpassive, limited, scaled;
     for (const auto& r : result.runs)
       if (r.task == task) {
         incomplete += !r.metrics.completed;
         faults += r.metrics.fault_events > 0;
+        failed[r.mode] += !r.metrics.completed || r.metrics.fault_events > 0;
+        nonpassive[r.mode] += r.metrics.passivity_violations > 0;
+        limited[r.mode] += r.metrics.limited_draws > 0;
+        scaled[r.mode] += r.metrics.scaled_steps > 0;
         if (r.mode != 3) min_tank = std::min(min_tank, r.metrics.min_tank_energy - r.metrics.tank_floor);
       }
     out += fmt::format("runs not completed within the time limit: {}; runs with a controller fault: {}; lowest tank "
                        "energy above delta (passive modes): {:.4f} J\n",
                        incomplete, faults, min_tank);
+    out += "per mode, runs failed (fault or not completed) / violating eq. 3.24 in any period / with a limited tank "
+           "draw / with a scaled step:";
+    for (int m : modes) out += fmt::format("  mode {}: {}/{}/{}/{}", m, failed[m], nonpassive[m], limited[m], scaled[m]);
+    out += "\n";
+    for (int m : modes) anova_json[task]["failed_runs"][std::to_string(m)] = failed[m];
+    for (int m : modes) anova_json[task]["passivity_violating_runs"][std::to_string(m)] = nonpassive[m];
     write_svg(result.folder / fmt::format("boxplots_{}.svg", task == "brushing" ? "brushing" : "laser"),
               render_svg_boxplots(boxes));
   }
 
+  out += fmt::format("\nfailed runs of the adaptive modes (1, 2): {}\n", failures.size());
+  for (const auto& f : failures) out += "  " + f + "\n";
+
+  // Thesis tables 3.2 and 3.4, KUKA LWR 4+ row (p-values of the two-way ANOVA; "<0.001" and
+  // "0" printed as 0.001 and 0, i.e. upper bounds).
+  struct ThesisP {
+    const char* task;
+    const char* key;
+    const char* label;
+    const char* p_mode;
+    const char* p_users;
+  };
+  const ThesisP kThesis[] = {
+      {"laser_tracking", "completion_time_s", "time", "0.203", "0"},
+      {"laser_tracking", "zero_crossings", "zero crossings", "0.345", "<0.001"},
+      {"laser_tracking", "force_rms", "force RMS", "0", "0.097"},
+      {"laser_tracking", "tracking_error_rms_mm", "tracking error RMS", "0.297", "0.2565"},
+      {"brushing", "completion_time_s", "time", "0.009", "0.043"},
+      {"brushing", "zero_crossings", "zero crossings", "0.232", "0.314"},
+      {"brushing", "force_rms", "force RMS", "0.361", "<0.001"},
+  };
+  out += "\nthesis tables 3.2 (laser, modes 1-3) and 3.4 (brushing, modes 1 and 3), KUKA LWR 4+, vs this study\n";
+  out += fmt::format("{:<16}{:<20}{:>14}{:>12}{:>16}{:>12}\n", "task", "measure", "thesis p(mode)", "ours", "thesis p(users)", "ours");
+  for (const auto& t : kThesis) {
+    const auto& a = anova_json[t.task][t.key];
+    out += fmt::format("{:<16}{:<20}{:>14}{:>12.3g}{:>16}{:>12.3g}\n", t.task, t.label, t.p_mode,
+                       a["p_mode"].get<double>(), t.p_users, a["p_operators"].get<double>());
+  }
+
   out += "\nmethod comparison on one operator (scenarios/oscillation-push.yaml, 1 DOF, m(0) 0.5 kg, d(0) 5 Ns/m)\n";
-  out += fmt::format("{:<17}{:>12}{:>14}{:>16}{:>12}{:>14}\n", "method", "adaptations", "max M [kg]", "longest osc [s]",
-                     "force RMS", "first det [s]");
+  out += fmt::format("{:<20}{:>12}{:>12}{:>16}{:>12}{:>14}{:>14}{:>12}\n", "method", "adaptations", "max M [kg]",
+                     "longest osc [s]", "force RMS", "first det [s]", "min tank [J]", "eq. 3.24");
   std::ofstream cmp(result.folder / "comparison.csv");
-  cmp << "method,adaptations,max_inertia,longest_oscillation_s,force_rms,first_detection_s\n";
+  cmp << "method,adaptations,max_inertia,longest_oscillation_s,force_rms,first_detection_s,min_tank_energy,"
+         "passivity_violations,passivity_worst_margin_j\n";
   std::vector<PlotSpec> panels(2);
   panels[0] = {"TCP velocity, one operator, four methods (1 DOF)", "time [s]", "velocity [m/s]", {}, {}};
   panels[1] = {"Admittance inertia", "time [s]", "inertia [kg]", {}, {}};
@@ -191,12 +282,17 @@ StudyResult run_oscillation_study(const StudyOptions& o) {
   for (const auto& [method, run] : comparison) {
     double longest = 0;
     for (const auto& e : run.metrics.episodes) longest = std::max(longest, e.end - e.onset);
-    out += fmt::format("{:<17}{:>12}{:>14.3f}{:>16.3f}{:>12.3f}{:>14.3f}\n", method, run.metrics.adaptations,
-                       run.metrics.max_inertia, longest, run.metrics.force_rms, run.metrics.first_detection);
-    cmp << fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f}\n", method, run.metrics.adaptations, run.metrics.max_inertia,
-                       longest, run.metrics.force_rms, run.metrics.first_detection);
-    cmp_json[method] = {{"adaptations", run.metrics.adaptations}, {"max_inertia", run.metrics.max_inertia},
-                        {"longest_oscillation_s", longest}, {"force_rms", run.metrics.force_rms}};
+    const auto& rm = run.metrics;
+    const std::string passive_text = rm.passivity_violations == 0 ? "holds" : fmt::format("{} viol.", rm.passivity_violations);
+    out += fmt::format("{:<20}{:>12}{:>12.3f}{:>16.3f}{:>12.3f}{:>14.3f}{:>14.3f}{:>12}\n", method, rm.adaptations,
+                       rm.max_inertia, longest, rm.force_rms, rm.first_detection, rm.min_tank_energy, passive_text);
+    cmp << fmt::format("{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.4f},{},{:.6g}\n", method, rm.adaptations, rm.max_inertia,
+                       longest, rm.force_rms, rm.first_detection, rm.min_tank_energy, rm.passivity_violations,
+                       rm.passivity_worst_margin);
+    cmp_json[method] = {{"adaptations", rm.adaptations}, {"max_inertia", rm.max_inertia},
+                        {"longest_oscillation_s", longest}, {"force_rms", rm.force_rms},
+                        {"first_detection_s", rm.first_detection}, {"min_tank_energy", rm.min_tank_energy},
+                        {"passivity_violations", rm.passivity_violations}};
     panels[0].series.push_back({method, run.t, run.velocity});
     panels[1].series.push_back({method, run.t, run.inertia});
   }

@@ -18,14 +18,29 @@ InertiaAdaptation::InertiaAdaptation(const InertiaAdaptationParams& p) : p_(p), 
   if (std::abs(p_.weights.sum() - 1.0) > 1e-9)
     throw ConfigError("InertiaAdaptationParams", "weights", fmt::format("sum {:g}", p_.weights.sum()),
                       "weights that sum to 1 (eq. 3.30)");
+  if (p_.tank_draw != "actual" && p_.tank_draw != "worst_case")
+    throw ConfigError("InertiaAdaptationParams", "tank_draw", p_.tank_draw, "actual or worst_case");
+  actual_ = p_.tank_draw == "actual";
 }
 
 void InertiaAdaptation::reset() noexcept {
   tank_.reset();
   extra_.setZero();
   clock_ = 0.0;
+  last_dt_ = 0.0;
   detections_ = 0;
+  scaled_steps_ = 0;
+  limited_draws_ = 0;
   pending_ = false;
+}
+
+Status InertiaAdaptation::charge(double energy, double& drawn) noexcept {
+  drawn = 0.0;
+  if (!std::isfinite(energy) || energy < 0.0) return Status::invalid_input;
+  if (energy == 0.0) return Status::ok;
+  const Status s = tank_.draw(energy, drawn);
+  if (s == Status::limited) ++limited_draws_;
+  return s;
 }
 
 Status InertiaAdaptation::update(double psi, const Vec6& v, double dt, InertiaAdaptationOutput& out) noexcept {
@@ -35,37 +50,59 @@ Status InertiaAdaptation::update(double psi, const Vec6& v, double dt, InertiaAd
     out.tank_energy = tank_.energy();
   };
   out.adapted = false;
+  out.stored = out.drawn = 0.0;
+  out.draw_limited = out.scaled = false;
   if (!std::isfinite(psi) || !v.allFinite() || !(dt > 0.0) || !std::isfinite(dt)) {
     publish();
     return Status::invalid_input;
   }
-  // The damping dissipates vᵀ D v; the tank stores it (φ-gated: nothing above T̄).
+  const Vec6 v2 = v.cwiseProduct(v);
+  // P_D of the step that produced v: it ran with the D published by the last call, for last_dt_.
   const Vec6 D = p_.damping.cwiseQuotient(p_.inertia).cwiseProduct(p_.inertia + extra_);
-  double stored = 0;
-  tank_.store(v.dot(D.cwiseProduct(v)), dt, stored);
+  double energy_in = v2.dot(D) * last_dt_;
+  last_dt_ = dt;
+  // Forgetting, continuously: every past increase decays as β^(elapsed / unit). The decrease
+  // ΔM < 0 takes ½ vᵀ|ΔM|v out of H: with the actual draw it goes back to the tank (φ-gated).
+  if (dt != decay_dt_) {
+    decay_ = std::pow(p_.forgetting, dt / p_.forgetting_time_unit);
+    decay_dt_ = dt;
+  }
+  if (actual_) energy_in += 0.5 * (1.0 - decay_) * v2.dot(extra_);
+  extra_ *= decay_;
+  // Energies, not powers: store(E, 1 s) stores E.
+  tank_.store(energy_in, 1.0, out.stored);
   if (psi > p_.threshold) pending_ = true;
-  // Forgetting, continuously: every past increase decays as β^(elapsed / unit).
-  extra_ *= std::pow(p_.forgetting, dt / p_.forgetting_time_unit);
   clock_ += dt;
   if (clock_ + 1e-12 >= p_.interval) {
     clock_ -= p_.interval;
     if (pending_) {
-      // Algorithm 1, line 9: s_j = min{2 α_j (T − δ) / X̄_j², m̄_j}; the energy it may cost,
-      // ½ s_j X̄_j² summed, is at most T − δ: drawn from the tank (passivity, eq. 3.33).
+      // Algorithm 1, line 9: s_j = min{2 α_j (T − δ) / X̄_j², m̄_j}: X̄ sizes the step so that
+      // ½ Σ s_j X̄_j² ≤ T − δ (eq. 3.33).
       const double available = tank_.available();
       Vec6 s;
-      double cost = 0;
+      double worst = 0;
       for (int j = 0; j < 6; ++j) {
         const double X2 = p_.velocity_bounds[j] * p_.velocity_bounds[j];
         s[j] = std::min(2.0 * p_.weights[j] * available / X2, p_.max_increase[j]);
-        cost += 0.5 * s[j] * X2;
+        worst += 0.5 * s[j] * X2;
       }
-      double granted = 0;
-      tank_.draw(cost, granted);
-      if (cost > 0 && granted < cost) s *= granted / cost;  // never spend energy the tank lacks
+      // What the step injects into H = ½ vᵀ M v at this velocity (eq. 3.15, discrete: exact).
+      const double actual = 0.5 * s.dot(v2);
+      double cost = actual_ ? actual : std::max(worst, actual);
+      if (cost > available) {  // only if some |v_j| > X̄_j: scale the step to what the tank has
+        s *= available / cost;
+        cost = available;
+        out.scaled = true;
+        ++scaled_steps_;
+      }
+      if (cost > 0.0 && tank_.draw(cost, out.drawn) != Status::ok) {
+        out.draw_limited = true;
+        ++limited_draws_;
+        s *= out.drawn / cost;  // never spend energy the tank lacks
+      }
       extra_ += s;
       ++detections_;
-      out.adapted = granted > 0;
+      out.adapted = s.maxCoeff() > 0.0;
       pending_ = false;
     }
   }

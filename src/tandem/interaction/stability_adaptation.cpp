@@ -50,6 +50,17 @@ long StabilityAdaptation::adaptations() const noexcept {
   return method_ == StabilityMethod::passive ? adaptation_.detections() : baseline_raises_;
 }
 
+Status StabilityAdaptation::charge(double energy, StabilityOutput& out) noexcept {
+  if (!std::isfinite(energy) || energy < 0.0) return Status::invalid_input;
+  if (method_ != StabilityMethod::passive) return energy > 0.0 ? Status::limited : Status::ok;
+  double drawn = 0.0;
+  const Status s = adaptation_.charge(energy, drawn);
+  out.tank_drawn += drawn;
+  out.tank_limited = out.tank_limited || s == Status::limited;
+  out.tank_energy = adaptation_.tank().energy();
+  return s;
+}
+
 void StabilityAdaptation::current(StabilityOutput& out) const noexcept {
   out = StabilityOutput{};
   out.inertia = inertia_;
@@ -99,6 +110,10 @@ Status StabilityAdaptation::update(const StabilityInput& in, StabilityOutput& ou
       damping_ = a.damping;
       out.adapted = a.adapted;
       out.tank_energy = a.tank_energy;
+      out.tank_stored = a.stored;
+      out.tank_drawn = a.drawn;
+      out.tank_limited = a.draw_limited;
+      out.step_scaled = a.scaled;
       break;
     }
     case StabilityMethod::vibration_index: {

@@ -63,6 +63,10 @@ struct StabilityOutput {
   bool detected = false;       ///< debounced ψ > ε
   bool adapted = false;        ///< passive: an inertia increase was applied this period
   double tank_energy = 0.0;    ///< passive: T (J); other methods: 0
+  double tank_stored = 0.0;    ///< passive: J stored into the tank this period
+  double tank_drawn = 0.0;     ///< passive: J drawn from the tank this period
+  bool tank_limited = false;   ///< passive: the planned draw came back `limited`
+  bool step_scaled = false;    ///< passive: an increase was scaled (velocity above X̄)
   double baseline_index = 0.0; ///< largest vibration (m/s²) or instability (N) index over the DOFs
 };
 
@@ -80,6 +84,13 @@ class StabilityAdaptation {
   /// Inertia increases applied so far (passive), or periods the baseline raised M (others).
   long adaptations() const noexcept;
   const StabilityParams& params() const noexcept { return p_; }
+  /// Passive method: the tank pays `energy` (J) injected outside the admittance port (see
+  /// InertiaAdaptation::charge) and `out` (this period's output) is brought up to date (T, drawn,
+  /// limited). Other methods have no tank: nothing is paid, `out` unchanged, returns limited if
+  /// energy > 0. Real-time safe.
+  Status charge(double energy, StabilityOutput& out) noexcept;
+  /// The passive method's Algorithm 1 (its tank, and counts of scaled steps and limited draws).
+  const InertiaAdaptation& inertia_adaptation() const noexcept { return adaptation_; }
 
  private:
   StabilityParams p_;

@@ -4,6 +4,18 @@
 
 namespace tandem::interaction {
 
+namespace {
+/// Energy (J) the sync of the admittance from its own velocity v_a to the commanded v_s puts into
+/// the loop outside the port (docs/energy-tank-and-index.md, "Discrete passivity"): the storage
+/// ½ vᵀ M v changes by ½ (v_s − v_a)ᵀ M (v_s + v_a) while the port sees Fᵀ(v_s − v_a) Δt more, and
+/// the tank will store the next period's P_D at v_s instead of v_a.
+double sync_injection(const AdmittanceParams& p, const Vec6& v_a, const Vec6& v_s, const Vec6& F,
+                      double dt) noexcept {
+  const Vec6 dv = v_s - v_a, sum = v_s + v_a;
+  return 0.5 * dv.dot(p.inertia.cwiseProduct(sum)) - F.dot(dv) * dt + dv.dot(p.damping.cwiseProduct(sum)) * dt;
+}
+}  // namespace
+
 std::string_view to_string(WalkthroughEvent e) noexcept {
   switch (e) {
     case WalkthroughEvent::bad_joint_state:
@@ -187,8 +199,13 @@ Status WalkthroughController::update(const WalkthroughInput& in, WalkthroughOutp
     Vec6 v;
     v.head<3>() = (X.position - X_prev.position) / in.dt;
     v.tail<3>() = angular_velocity_between(X_prev.orientation, X.orientation, in.dt);
+    // Passive method: the tank pays what the sync injects (it removes energy as often: then
+    // nothing is refunded). Without a tank the sync is not passive (eq. 3.24 then fails).
+    const double injected = sync_injection(admittance_.params(), out.admittance.velocity,
+                                           v.cwiseProduct(p_.admittance.axes_enabled), F, in.dt);
     admittance_.sync(X, v);
     out.admittance = admittance_.state();
+    if (injected > 0.0) stability_.charge(injected, out.stability);
     s = worst(s, Status::limited);
   }
   q_cmd_ = q_next;

@@ -15,6 +15,19 @@ Scenario push_scenario(const std::string& method) {
   return s;
 }
 
+// Eq. (3.24) from the logged port signals at every period (issue 16), and the tank's books
+// (issue 15): no draw came back limited, and each period's change is stored − drawn.
+void expect_passive(const GuidingRun& run, const std::string& what) {
+  const auto& m = run.metrics;
+  EXPECT_EQ(m.passivity_violations, 0) << what << ": worst margin " << m.passivity_worst_margin << " J";
+  EXPECT_GE(m.passivity_worst_margin, -m.passivity_tolerance) << what;
+  ASSERT_EQ(run.passivity_margin.size(), run.t.size());
+  for (std::size_t i = 0; i < run.t.size(); ++i)
+    ASSERT_GE(run.passivity_margin[i], -m.passivity_tolerance) << what << " at t = " << run.t[i];
+  EXPECT_EQ(m.limited_draws, 0) << what;
+  EXPECT_EQ(m.book_errors, 0) << what;
+}
+
 // Acceptance (issue 4): with fixed parameters the stiffened arm drives the loop into an
 // oscillation above 5 Hz that grows; it lasts until the arm relaxes.
 TEST(GuidingRunner, FixedParametersOscillateAndGrowWhenTheArmStiffens) {
@@ -30,6 +43,15 @@ TEST(GuidingRunner, FixedParametersOscillateAndGrowWhenTheArmStiffens) {
   EXPECT_GT(e.end - e.onset, 1.5);   // does not die out by itself
   EXPECT_EQ(m.adaptations, 0);
   EXPECT_DOUBLE_EQ(m.max_inertia, 0.5);
+  // Fixed parameters keep eq. (3.24) while the robot follows the admittance; the growing
+  // oscillation drives the joint limiter, the controller syncs the admittance to what the robot
+  // could do (a velocity change outside the port), and the first violation is in such a period.
+  EXPECT_GT(m.port_energy, 0.1);
+  EXPECT_GT(m.follow_limited_periods, 0);
+  if (m.passivity_violations > 0) {
+    EXPECT_GT(m.first_passivity_violation, e.onset);
+    EXPECT_DOUBLE_EQ(m.last_follow_limited_before_violation, m.first_passivity_violation);
+  }
 }
 
 // Acceptance (issue 4): with the passive adaptation the same operator's oscillation is detected
@@ -47,14 +69,50 @@ TEST(GuidingRunner, PassiveAdaptationDetectsAndRestoresWithinHalfASecond) {
   EXPECT_GT(m.max_inertia, 0.8);
   for (const auto& e : m.episodes) EXPECT_LT(e.end - e.onset, 0.5) << "episode at " << e.onset << " s";
   EXPECT_LT(m.force_rms, 0.5 * fixed.metrics.force_rms);
-  EXPECT_GE(m.min_tank_energy, m.tank_floor - 1e-12);
-  for (double T : run.tank) ASSERT_GE(T, m.tank_floor - 1e-12);
+  expect_passive(run, "passive");
+}
+
+// Issue 16: the worst-case draw (½ Σ s X̄² per increase) and the actual one (½ ẋᵀ S ẋ) on the
+// same operator. Both are passive; the actual draw leaves the tank far fuller, so the inertia can
+// grow further, and the oscillation is still over within 0.5 s.
+TEST(GuidingRunner, ActualDrawLeavesTheTankFullerThanTheWorstCase) {
+  Scenario worst = push_scenario("passive");
+  worst.guiding.controller.stability.adaptation.tank_draw = "worst_case";
+  const GuidingRun w = simulate_guiding(worst);
+  const GuidingRun a = simulate_guiding(push_scenario("passive"));
+  expect_passive(a, "actual");
+  // The worst case is passive too; its tank, spent to δ, cannot always pay the syncs after the
+  // joint limiter (limited draws, the run fails that check), which is why it is not the default.
+  EXPECT_EQ(w.metrics.passivity_violations, 0);
+  EXPECT_EQ(w.metrics.book_errors, 0);
+  EXPECT_LT(w.metrics.min_tank_energy, w.metrics.tank_floor + 1e-9);  // worst case: spent to δ
+  EXPECT_GT(a.metrics.min_tank_energy, w.metrics.min_tank_energy + 0.5);
+  EXPECT_GE(a.metrics.max_inertia, w.metrics.max_inertia);
+  for (const auto& e : a.metrics.episodes) EXPECT_LT(e.end - e.onset, 0.5) << "episode at " << e.onset << " s";
+}
+
+// Acceptance of issue 4, kept by issue 16 with the actual draw: the whole 12 s scenario (both
+// stiff phases), seeds 1-6: detected, every oscillating stretch over within 0.5 s, passive in
+// every period, the tank's books exact.
+TEST(GuidingRunner, OneDofAcceptanceHoldsOnSeedsOneToSix) {
+  for (int seed = 1; seed <= 6; ++seed) {
+    Scenario s = load_scenario(std::filesystem::path(TANDEM_DATA_DIR) / "scenarios/oscillation-push.yaml");
+    s.cell.seed = seed;
+    const GuidingRun run = simulate_guiding(s);
+    const auto& m = run.metrics;
+    EXPECT_GT(m.first_detection, 2.0) << "seed " << seed;
+    EXPECT_GT(m.adaptations, 0) << "seed " << seed;
+    for (const auto& e : m.episodes) EXPECT_LT(e.end - e.onset, 0.5) << "seed " << seed << ", episode at " << e.onset << " s";
+    EXPECT_EQ(m.fault_events, 0) << "seed " << seed;
+    expect_passive(run, "seed " + std::to_string(seed));
+  }
 }
 
 TEST(GuidingRunner, BaselinesAlsoStopTheOscillationOnTheSameOperator) {
   for (const char* method : {"vibration_index", "fft_index"}) {
     const GuidingRun run = simulate_guiding(push_scenario(method));
     EXPECT_GT(run.metrics.max_inertia, 1.0) << method;
+    EXPECT_GT(run.metrics.passivity_tolerance, 0.0) << method;  // computed (reported, not required: no tank)
     for (const auto& e : run.metrics.episodes) EXPECT_LT(e.end - e.onset, 0.5) << method << " at " << e.onset;
   }
 }
