@@ -81,7 +81,7 @@ class GuidingProgram : public sim::CellController {
     last_x_ = x;
     have_last_ = true;
     const auto& so = out.stability;
-    if (out.trip != interaction::InterlockTrip::none && run_.metrics.first_trip.empty())
+    if (out.status == Status::fault && out.trip != interaction::InterlockTrip::none && run_.metrics.first_trip.empty())
       run_.metrics.first_trip = std::string(interaction::to_string(out.trip));
     // Eq. (3.24) from the port signals: the wrench the admittance was given (none while it
     // holds), its velocity over the step, the inertia of the step, the tank after it.
@@ -289,7 +289,8 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
   if (method_name == "passive" && m.book_errors > 0)
     r.failed_checks.push_back(fmt::format("{} periods in which the tank changed by more or less than stored - drawn", m.book_errors));
   if (m.fault_events > 0)
-    r.failed_checks.push_back(fmt::format("{} controller fault events (first: {})", m.fault_events, m.first_faults));
+    r.failed_checks.push_back(fmt::format("{} controller fault events (first: {}{})", m.fault_events, m.first_faults,
+                                          m.first_trip.empty() ? "" : "; interlock trip: " + m.first_trip));
   if (s.checks.max_oscillation_time > 0 && longest > s.checks.max_oscillation_time)
     r.failed_checks.push_back(fmt::format("an oscillation lasted {:.3f} s > {:g} s", longest, s.checks.max_oscillation_time));
 

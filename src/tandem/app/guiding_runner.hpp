@@ -45,7 +45,7 @@ struct GuidingMetrics {
   long fault_events = 0;         ///< controller events (interlock trips, bad readings, IK failures)
   std::string first_faults;      ///< the first few, "kind at t s"
   double first_fault_time = -1;  ///< s (controller clock), −1: none
-  std::string first_trip;        ///< the first interlock trip's kind (max_force, motion_without_force…)
+  std::string first_trip;        ///< kind of the first interlock trip that faulted (max_force, motion_without_force…)
   double wall_time = 0, sim_time = 0;
 };
 
