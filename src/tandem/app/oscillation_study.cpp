@@ -182,6 +182,7 @@ StudyResult run_oscillation_study(const StudyOptions& o) {
   out += fmt::format("threshold tuned (sec. 3.3.3, alpha 0.9999) on 60 s of relaxed 3-DOF guiding: {:.4f}\n", result.threshold);
   out += "modes: 1 passive adaptation (tuned threshold), 2 passive (threshold / 2), 3 fixed M = 8 kg, D = 32 Ns/m\n";
   nlohmann::json anova_json = nlohmann::json::object();
+  nlohmann::json runs_json = nlohmann::json::object();  // per task and mode: failed runs and the issue-16 checks
   std::ofstream anova_csv(result.folder / "anova.csv");
   anova_csv << "task,measure,p_mode,p_operators,f_mode,f_operators\n";
   const double limit_laser = laser.duration, limit_brushing = brushing.duration;
@@ -234,8 +235,10 @@ StudyResult run_oscillation_study(const StudyOptions& o) {
            "draw / with a scaled step:";
     for (int m : modes) out += fmt::format("  mode {}: {}/{}/{}/{}", m, failed[m], nonpassive[m], limited[m], scaled[m]);
     out += "\n";
-    for (int m : modes) anova_json[task]["failed_runs"][std::to_string(m)] = failed[m];
-    for (int m : modes) anova_json[task]["passivity_violating_runs"][std::to_string(m)] = nonpassive[m];
+    for (int m : modes) {
+      runs_json[task][std::to_string(m)] = {{"failed", failed[m]}, {"passivity_violating", nonpassive[m]},
+                                            {"limited_draws", limited[m]}, {"scaled_steps", scaled[m]}};
+    }
     write_svg(result.folder / fmt::format("boxplots_{}.svg", task == "brushing" ? "brushing" : "laser"),
               render_svg_boxplots(boxes));
   }
@@ -299,7 +302,7 @@ StudyResult run_oscillation_study(const StudyOptions& o) {
   write_svg(result.folder / "comparison.svg", render_svg_stack(panels));
 
   result.summary = {{"operators", o.operators}, {"seed", o.seed}, {"threshold", result.threshold},
-                    {"anova", anova_json}, {"comparison", cmp_json}, {"run_folder", result.folder.string()}};
+                    {"anova", anova_json}, {"runs_per_mode", runs_json}, {"comparison", cmp_json}, {"run_folder", result.folder.string()}};
   write_text_file(result.folder / "summary.json", result.summary.dump(2) + "\n");
   write_report_html(result.folder / "report.html",
                     render_report_html("Tandem study: oscillations (thesis ch. 3)", {},
