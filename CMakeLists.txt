@@ -13,6 +13,24 @@ endif()
 set(TANDEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
                     -Woverloaded-virtual -Werror)
 
+# Sanitizer builds (`make test-sanitize`): -DTANDEM_SANITIZE=address,undefined (or one of them).
+# Every target, PCH included, gets the same flags. Assertions stay on whatever the build type:
+# NDEBUG is removed (so Eigen's eigen_assert checks sizes and indices) and libstdc++'s
+# _GLIBCXX_ASSERTIONS checks operator[], front() and the <random> preconditions. UBSan stops at
+# the first report (-fno-sanitize-recover=all), so a report fails its test.
+set(TANDEM_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list (address,undefined); empty: none")
+if(TANDEM_SANITIZE)
+  foreach(lang C CXX)
+    foreach(cfg "" _RELEASE _RELWITHDEBINFO _MINSIZEREL _DEBUG)
+      string(REPLACE "-DNDEBUG" "" CMAKE_${lang}_FLAGS${cfg} "${CMAKE_${lang}_FLAGS${cfg}}")
+    endforeach()
+  endforeach()
+  add_compile_options(-fsanitize=${TANDEM_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -D_GLIBCXX_ASSERTIONS)
+  add_link_options(-fsanitize=${TANDEM_SANITIZE})
+endif()
+option(TANDEM_BENCH "Build the benchmarks (bench/)" ON)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
@@ -123,4 +141,6 @@ function(tandem_module name)
 endfunction()
 
 add_subdirectory(src/tandem)
-add_subdirectory(bench)
+if(TANDEM_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -4,7 +4,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test bench format clean
+.PHONY: all deps configure build demo test test-sanitize bench format clean
 
 all: build
 
@@ -25,6 +25,25 @@ demo: build
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
+# The same tests built with AddressSanitizer + UndefinedBehaviorSanitizer, assertions on (Eigen's,
+# libstdc++'s _GLIBCXX_ASSERTIONS), -O1 -g1 to keep the build short; no benchmarks. Any report
+# fails its test. SANITIZE_CTEST_FLAGS narrows the run (e.g. -LE full).
+SANITIZE_DIR ?= build-sanitize
+SANITIZE ?= address,undefined
+SANITIZE_CTEST_FLAGS ?=
+# halt_on_error: the first report ends the binary; detect_leaks: leaks are reports too.
+SANITIZE_ENV = ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
+               UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+
+$(SANITIZE_DIR)/CMakeCache.txt: | deps
+	cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
+	  -DTANDEM_SANITIZE=$(SANITIZE) -DTANDEM_BENCH=OFF $(CMAKE_FLAGS)
+
+test-sanitize: $(SANITIZE_DIR)/CMakeCache.txt
+	$(SANITIZE_ENV) cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_FLAGS)
+
 bench: build
 	./$(BUILD_DIR)/bench/tandem_bench $(BENCH_FLAGS)
 
@@ -32,4 +51,4 @@ format:
 	find src bench -name '*.hpp' -o -name '*.cpp' | xargs clang-format -i
 
 clean:
-	rm -rf $(BUILD_DIR)
+	rm -rf $(BUILD_DIR) $(SANITIZE_DIR)

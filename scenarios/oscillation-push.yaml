@@ -2,8 +2,10 @@
 # on x only, a KUKA LWR 4+ with the laser-pointer handle. The simulated operator pushes the
 # handle back and forth along x and stiffens the arm twice (co-contraction, 2 s each); with
 # fixed parameters the loop then oscillates. This file uses the thesis's method (passive
-# adaptation, Algorithm 1); compare with stability.method none, vibration_index, fft_index
-# (scenarios/oscillation-compare-*.yaml).
+# adaptation, Algorithm 1). `tandem study oscillations` runs this same scenario with each
+# stability.method (none, passive, vibration_index, fft_index) and writes the comparison
+# (comparison.csv, comparison.svg in its run folder; app/oscillation_study.cpp, step 5); to run
+# one method alone, copy this file and change guiding.controller.stability.method.
 name: oscillation-push
 description: "KUKA LWR 4+, 1 DOF (x), m(0) = 0.5 kg, d(0) = 5 Ns/m: an operator who stiffens twice; passive adaptation (thesis Algorithm 1)."
 type: guiding

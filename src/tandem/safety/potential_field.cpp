@@ -10,7 +10,9 @@ namespace tandem::safety {
 
 PotentialField::PotentialField(const PotentialFieldParams& p, const model::Kinematics& kin,
                                const std::vector<RobotCapsuleSpec>& extra)
-    : p_(p), dof_(kin.dof()), body_(kin, extra) {
+    // The factorisation is sized here, in place: move-assigning a default-constructed LDLT read
+    // its ComputationInfo before any compute() had set it (undefined behaviour, found by UBSan).
+    : p_(p), dof_(kin.dof()), body_(kin, extra), ldlt_(kin.dof()) {
   validate_params(p_, "PotentialFieldParams");
   if (p_.task_rows != 3 && p_.task_rows != 6)
     throw ConfigError("PotentialFieldParams", "task_rows", std::to_string(p_.task_rows),
@@ -21,7 +23,6 @@ PotentialField::PotentialField(const PotentialFieldParams& p, const model::Kinem
   a_stop_ = capped_joint_limits(robot.acceleration_limits(), p_.stop_deceleration);
   H_.setZero(dof_, dof_);
   g_.setZero(dof_);
-  ldlt_ = Eigen::LDLT<Eigen::MatrixXd>(dof_);
   reset(robot.home.size() == dof_ ? robot.home : JointVec(JointVec::Zero(dof_)));
 }
 

@@ -179,8 +179,14 @@ ReachingSession simulate_reaching(const ReachingPerson& person, const ReachingSc
   };
 
   // 3. The tracker.
-  std::normal_distribution<double> noise(0.0, person.tracker_noise),
-      jitter(0.0, scene.stamp_jitter);
+  // Standard normals scaled by sigma: std::normal_distribution requires sigma > 0, and a
+  // noise-free tracker (sigma = 0) is a valid scene. z * sigma is what libstdc++ computes for
+  // sigma > 0, so seeded runs keep their numbers.
+  // One distribution each, as before: libstdc++ caches the second value of each polar draw.
+  auto noise = [&, standard = std::normal_distribution<double>(0.0, 1.0)](
+                   std::mt19937_64& g) mutable { return person.tracker_noise * standard(g); };
+  auto jitter = [&, standard = std::normal_distribution<double>(0.0, 1.0)](
+                    std::mt19937_64& g) mutable { return scene.stamp_jitter * standard(g); };
   const double p_end = 1.0 / std::max(1.0, scene.dropout_mean_length);
   bool dropping = false;
   const long n = static_cast<long>(std::floor(t_total / scene.sample_period));

@@ -14,6 +14,7 @@ namespace {
 void* volatile g_sink = nullptr;
 
 TEST(MallocGuard, CountsNewVectorAndEigen) {
+  ASSERT_TRUE(MallocGuard::counting());  // replaced malloc, or ASan's hook under make test-sanitize
   MallocGuard guard;
   auto p = std::make_unique<int>(3);
   g_sink = p.get();

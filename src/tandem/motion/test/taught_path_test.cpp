@@ -63,7 +63,9 @@ TEST(TaughtPath, AppendKeepsValidSamplesAndRejectsBadOnesWithoutKeepingThem) {
 TEST(TaughtPath, DefaultConstructedPathTakesTheJointCountOfTheFirstSample) {
   TaughtPath p;
   EXPECT_EQ(p.dof(), 0);
-  EXPECT_EQ(p.append(make_sample(0.0, 9)), Status::invalid_input);  // more than kMaxJoints
+  // A JointVec cannot hold more than kMaxJoints (building one past its capacity is itself an
+  // Eigen assertion), so the reachable out-of-range size is an empty joint vector.
+  EXPECT_EQ(p.append(make_sample(0.0, 0)), Status::invalid_input);
   EXPECT_EQ(p.dof(), 0);
   EXPECT_EQ(p.append(make_sample(0.0, 6)), Status::ok);
   EXPECT_EQ(p.dof(), 6);
