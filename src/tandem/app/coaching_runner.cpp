@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include <Eigen/LU>
 #include <fmt/format.h>
 
 #include "tandem/app/csv_log.hpp"
@@ -37,6 +38,51 @@ namespace {
 
 using interaction::CoachingPhase;
 using interaction::CoachingReference;
+
+/// J: a limited draw leaves T = δ up to the rounding of T − (T − δ) (a few ulp of a 1-10 J tank,
+/// ~1e-15 J); a full draw that happens to leave less than this above δ is counted too.
+constexpr double kTankFloorRounding = 1e-12;
+constexpr double kBooksTolerance = 1e-9;      ///< J, see the checks
+constexpr double kDenseJoinTolerance = 1e-8;  ///< m, rad, see the checks
+
+/// Eq. 4.30 solved independently of motion::PathJoiner (which eliminates the constraints and
+/// factorises the banded reduced system): the full dense KKT system [2H Aᵀ; A 0][y; λ] =
+/// [2 y_rtn; b], H = I + ε DᵀD, by LU with partial pivoting, in the chart of join_pose_path
+/// (positions; log(q q_release⁻¹)). Returns the largest difference to `j.joined` over the
+/// samples and the 6 coordinates (m, rad).
+double dense_join_deviation(const CoachingJoin& j, double eps) {
+  const auto n = static_cast<Eigen::Index>(j.retained.size());
+  const Quat qi = j.release.orientation.normalized().conjugate();
+  auto coords = [&](const Pose& X) -> Vec6 {
+    Vec6 v;
+    v << X.position, quat_log(X.orientation * qi);
+    return v;
+  };
+  MatX K = MatX::Zero(n + 2, n + 2);
+  for (Eigen::Index i = 0; i + 2 < n; ++i) {  // 2 ε DᵀD, D the second difference
+    const Eigen::Index c[3] = {i, i + 1, i + 2};
+    const double d[3] = {1.0, -2.0, 1.0};
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) K(c[a], c[b]) += 2.0 * eps * d[a] * d[b];
+  }
+  K.topLeftCorner(n, n).diagonal().array() += 2.0;
+  K(n, 0) = K(0, n) = 1.0;                    // y[0] = y_cr[N]
+  K(n + 1, 0) = K(0, n + 1) = 1.0;            // y[0] − y[1] = y_cr[N−1] − y_cr[N]
+  K(n + 1, 1) = K(1, n + 1) = -1.0;
+  MatX rhs(n + 2, 6);
+  for (Eigen::Index i = 0; i < n; ++i)
+    rhs.row(i) = 2.0 * coords(j.retained[static_cast<std::size_t>(i)]).transpose();
+  const Vec6 last = coords(j.release), prev = coords(j.release_prev);
+  rhs.row(n) = last.transpose();
+  rhs.row(n + 1) = (prev - last).transpose();
+  const MatX y = K.partialPivLu().solve(rhs);
+  double dev = 0.0;
+  for (Eigen::Index i = 0; i < n; ++i)
+    dev = std::max(dev, (coords(j.joined[static_cast<std::size_t>(i)]).transpose() - y.row(i))
+                            .cwiseAbs()
+                            .maxCoeff());
+  return dev;
+}
 
 /// The taught demonstration (coaching_scenario.hpp), at path time t (s).
 Pose demo_pose(const CoachingPathParams& p, const Pose& home, double t) {
@@ -231,6 +277,25 @@ class CoachingProgram : public sim::CellController {
     }
     // Bookkeeping of the acceptance items, every period.
     min_tank_ = std::min(min_tank_, co.tank.tank_energy);
+    // The tank's books: T changes by exactly what was stored minus what was drawn.
+    if (have_tank_)
+      books_error_ = std::max(books_error_, std::abs(co.tank.tank_energy - last_tank_ -
+                                                     (co.tank.stored - co.tank.drawn)));
+    last_tank_ = co.tank.tank_energy;
+    have_tank_ = true;
+    // A draw the tank could not pay in full gives T − δ and leaves T at δ (energy_tank.hpp): the
+    // eq. 4.27 plan asked for more than was there (the error exceeded the bound of eq. 4.24).
+    // T ≥ δ itself is the tank's clamp and proves nothing; this count can be non-zero.
+    if (co.tank.drawn > 0.0 && co.tank.tank_energy - tank_floor_ <= kTankFloorRounding)
+      ++limited_draws_;
+    // The spring's books: what the stiffness rise of this period puts into the spring at the
+    // period's error, ½ Σ Δk_i x̃_i² (eq. 4.25), is what was drawn. Not in a period with a grasp or
+    // release (soften() lowers K_d after the update).
+    if (!co.events.grasped && !co.events.released) {
+      const Vec6 dk = (co.tank.stiffness - co.stiffness).cwiseMax(0.0);
+      spring_books_error_ =
+          std::max(spring_books_error_, std::abs(0.5 * dk.dot(co.error.cwiseAbs2()) - co.tank.drawn));
+    }
     const bool soft = !(co.stiffness.array() >= nominal_k_.array()).all();
     if (before == CoachingPhase::rejoining && soft && !co.braking) ++unbraked_soft_;
     if (before == CoachingPhase::correcting) {
@@ -320,8 +385,9 @@ class CoachingProgram : public sim::CellController {
 
   int grasps_ = 0, releases_ = 0, rejoins_ = 0, rejoined_soft_ = 0, max_intervals_ = 0,
       interrupted_ = 0;
-  long unbraked_soft_ = 0;
+  long unbraked_soft_ = 0, limited_draws_ = 0;
   double min_tank_ = std::numeric_limits<double>::infinity();
+  double books_error_ = 0, spring_books_error_ = 0;  // J, largest over the periods
   double peak_correcting_speed_ = 0, braking_time_ = 0;
   std::vector<double> rejoin_times_;
   Accumulator tcp_error_, setpoint_error_, after_error_;
@@ -338,6 +404,9 @@ class CoachingProgram : public sim::CellController {
   motion::TrajectoryRecord record_;
   std::vector<Pose> history_;  // set-points of the last periods (ring)
   std::unique_ptr<JoinedReference> join_;
+  double tank_floor_ = c_.controller.coaching.stiffness.tank.min_energy;  // δ, J
+  double last_tank_ = 0;
+  bool have_tank_ = false;
   double reach_at_ = 0, release_time_ = -1;
   Vec6 nominal_k_{Vec6::Zero()};
   long record_every_ = 10, k_ = 0;
@@ -511,9 +580,12 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
   }
 
   // Metrics.
-  double residual = 0, final_gap = 0, reach = 0;
+  double residual = 0, final_gap = 0, reach = 0, dense_dev = 0;
   bool never_reached = false;
-  for (const auto& j : run.joins) {
+  const double join_eps = motion::equivalent_epsilon(c.join.epsilon, c.join_period_ref, c.join_period);
+  for (auto& j : run.joins) {
+    j.dense_deviation = dense_join_deviation(j, join_eps);
+    dense_dev = std::max(dense_dev, j.dense_deviation);
     residual = std::max(residual, j.constraint_residual);
     final_gap = std::max(final_gap, j.final_gap);
     if (j.reach_time < 0) never_reached = true;
@@ -539,6 +611,14 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
        static_cast<double>(program.interrupted_), ""},
       {"min_tank_energy_j", "lowest tank energy over every period", program.min_tank_, "J"},
       {"tank_delta_j", "tank lower bound delta", run.tank_floor, "J"},
+      {"tank_limited_draws",
+       "periods whose stiffening draw the tank could not pay in full (eq. 4.27 plan unpaid)",
+       static_cast<double>(program.limited_draws_), ""},
+      {"tank_books_error_j", "largest |T - T_prev - (stored - drawn)| over the periods",
+       program.books_error_, "J"},
+      {"spring_books_error_j",
+       "largest |1/2 sum dk_i e_i^2 - drawn| over the periods (stiffness rise paid by the tank)",
+       program.spring_books_error_, "J"},
       {"stiffening_intervals_max", "most stiffening intervals after one release (eq. 4.27 steps)",
        static_cast<double>(program.max_intervals_), ""},
       {"rejoin_time_max_s", "release to tracking, longest", rejoin_max, "s"},
@@ -554,6 +634,9 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
        1e3 * correction_size, "mm"},
       {"join_constraint_residual", "eq. 4.30 constraints on the joined path, largest residual",
        residual, "m, rad"},
+      {"join_dense_kkt_deviation",
+       "joined path to an independent dense KKT solve of eq. 4.30, largest difference", dense_dev,
+       "m, rad"},
       {"join_reach_time_max_s",
        fmt::format("joined path within {:g} mm of the retained path after (longest)",
                    1e3 * c.join_tolerance),
@@ -618,9 +701,19 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
   if (program.releases_ != n_corr)
     failed.push_back(
         fmt::format("{} releases detected for {} corrections", program.releases_, n_corr));
-  if (program.min_tank_ < run.tank_floor)
-    failed.push_back(
-        fmt::format("tank energy {:.6f} J below delta {:g} J", program.min_tank_, run.tank_floor));
+  // Tank (T >= delta is the tank's own clamp, so it is reported, not checked): every period's
+  // books close, the stiffness rise is what was paid for, and the eq. 4.27 plan was always paid.
+  // 1e-9 J: the sums are of O(1 J) terms, each rounded to ~1e-16 J, over 1e4 periods at most.
+  if (program.books_error_ > kBooksTolerance)
+    failed.push_back(fmt::format("tank books off by {:.3g} J in a period (> {:g} J)",
+                                 program.books_error_, kBooksTolerance));
+  if (program.spring_books_error_ > kBooksTolerance)
+    failed.push_back(fmt::format("stiffness rise and energy drawn differ by {:.3g} J (> {:g} J)",
+                                 program.spring_books_error_, kBooksTolerance));
+  if (program.limited_draws_ > 0)
+    failed.push_back(fmt::format(
+        "{} stiffening draws the tank could not pay in full (the eq. 4.27 plan was unpaid)",
+        program.limited_draws_));
   // Stiffness back to nominal after every release, or the braking damper on until it is.
   if (program.rejoined_soft_ > 0)
     failed.push_back(fmt::format("{} rejoins below nominal stiffness", program.rejoined_soft_));
@@ -640,9 +733,15 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
   if (static_cast<int>(run.joins.size()) != program.releases_)
     failed.push_back(
         fmt::format("{} joined paths for {} releases", run.joins.size(), program.releases_));
-  if (residual > 1e-9)
-    failed.push_back(
-        fmt::format("joined path constraints (eq. 4.30) met to {:.3g} only (> 1e-9)", residual));
+  // The constraints of eq. 4.30 hold by construction (the solver assigns the first two samples);
+  // the optimum itself is checked against the dense solve. Both solves are exact up to rounding
+  // amplified by cond(I + eps D'D) <= 1 + 16 eps = 2.6e7 (eps = 2 at 0.3 s carried to 10 ms):
+  // 2.6e7 x 2.2e-16 x ~1 m = 6e-9 m, hence 1e-8 (measured 6e-11 to 1.2e-10 on the shipped
+  // scenarios).
+  if (dense_dev > kDenseJoinTolerance)
+    failed.push_back(fmt::format(
+        "joined path differs from the dense KKT solve of eq. 4.30 by {:.3g} (> {:g} m, rad)",
+        dense_dev, kDenseJoinTolerance));
   if (never_reached || final_gap > c.join_tolerance)
     failed.push_back(fmt::format("a joined path ends {:.3f} mm from the retained path (> {:g} mm)",
                                  1e3 * final_gap, 1e3 * c.join_tolerance));

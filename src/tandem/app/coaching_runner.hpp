@@ -32,6 +32,7 @@ struct CoachingJoin {
   std::vector<Pose> joined;        ///< y_opt, samples join_period apart from t_release
   std::vector<Pose> retained;      ///< y_rtn, the same times on the old path
   double constraint_residual = 0;  ///< max over both constraints and the 6 coordinates (m, rad)
+  double dense_deviation = 0;      ///< max |y_opt − dense KKT solve of eq. 4.30| (m, rad)
   double reach_time = -1;          ///< s after t_release from which y_opt stays within join_tolerance of y_rtn (−1: never)
   double final_gap = 0;            ///< m: |y_opt − y_rtn| at the last sample
 };

@@ -149,6 +149,8 @@ class WalkthroughProgram : public sim::CellController {
         play_speed_ = std::max(play_speed_, speed);
         played_.push_back(cell.tcp_pose().position);
         played_time_.push_back(playback_->taught_time(tp));
+        played_tp_.push_back(tp);
+        played_speed_.add(speed);
       }
       if (tp >= playback_->duration() + 0.5) phase_ = Phase::done;
     }
@@ -186,7 +188,8 @@ class WalkthroughProgram : public sim::CellController {
   static constexpr double kApproachTime = 1.0;  // s
   bool rezero_ok_ = false;
   std::vector<Vec3> played_;
-  std::vector<double> played_time_;
+  std::vector<double> played_time_, played_tp_;  // taught time, playback time (s)
+  Accumulator played_speed_;                     // true TCP speed (m/s) at the played samples
   std::unique_ptr<motion::JointPlayback> playback_;
 
  private:
@@ -208,6 +211,31 @@ class WalkthroughProgram : public sim::CellController {
   Vec3 last_tcp_{Vec3::Zero()};
   bool have_last_ = false;
 };
+
+/// What the drive lets the timed playback error be (derivation in docs/walkthrough.md).
+struct TimedErrorBudget {
+  double delay = 0;          ///< s, set-point to motion
+  double lag_tolerance = 0;  ///< s, allowed difference of the fitted lag from `delay`
+  double limit = 0;          ///< m, RMS
+};
+
+/// The TCP at time t is where the set-point commanded at t - d puts it, so at the taught time of
+/// t it is behind by about |v| d along the path: RMS timed error = v_rms d. The drive
+/// (sim/position_servo.hpp) uses a set-point delay_cycles command periods after it arrives and
+/// holds it for one period (on average half a period late; interpolating adds a whole period):
+/// d = (delay_cycles + 1/2 [+ 1]) T_c. Its PID with velocity feed-forward has three integrators
+/// in the loop, so it follows a constant acceleration without error; what is left grows with the
+/// jerk, |q'''| / w^3 (w = 2 pi 15 Hz: 1.2e-6 s^3, about 0.07 mm at the 54 m/s^3 peak jerk of a
+/// 1.2 m, 1.1 s minimum-jerk stroke). The lag fitted to the run may differ from d by one command
+/// period (the hold's phase and the order of control and physics steps within a period), and
+/// the limit gives that period too: limit = v_rms (d + T_c) + 0.1 mm.
+TimedErrorBudget timed_error_budget(const sim::ServoParams& sp, double speed_rms) {
+  TimedErrorBudget b;
+  b.delay = (sp.delay_cycles + 0.5 + (sp.interpolate ? 1.0 : 0.0)) * sp.command_period;
+  b.lag_tolerance = sp.command_period;
+  b.limit = speed_rms * (b.delay + sp.command_period) + 1e-4;
+  return b;
+}
 
 /// Taught TCP position at taught time tt (linear between samples).
 Vec3 taught_position_at(const motion::TaughtPath& p, double tt) {
@@ -257,6 +285,22 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
     path_err.add(dist(program.played_[i]));
     timed_err.add((program.played_[i] - taught_position_at(program.taught(), program.played_time_[i])).norm());
   }
+  // The timed error is mostly the drive's delay: the TCP at t is where the set-point of
+  // t - d put it. Derivation of d and of the limit: timed_error_budget() above.
+  const TimedErrorBudget budget = timed_error_budget(s.cell.servo, program.played_speed_.rms());
+  double lag = 0.0, lag_rms = timed_err.rms();
+  if (program.playback_) {
+    // The lag that explains the timed error best (0.05 ms steps up to 4 predicted delays):
+    // TCP(t) against the taught position at taught_time(t_p - lag).
+    for (double tau = 0.0; tau <= 4.0 * budget.delay + 1e-12; tau += 5e-5) {
+      Accumulator a;
+      for (std::size_t i = 0; i < program.played_.size(); ++i) {
+        const double tt = program.playback_->taught_time(std::max(0.0, program.played_tp_[i] - tau));
+        a.add((program.played_[i] - taught_position_at(program.taught(), tt)).norm());
+      }
+      if (a.rms() < lag_rms) lag_rms = a.rms(), lag = tau;
+    }
+  }
 
   RunResult r;
   r.scenario = s.name;
@@ -268,6 +312,11 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
       {"playback_path_error_rms_mm", "playback: TCP distance from the taught path, RMS", 1e3 * path_err.rms(), "mm"},
       {"playback_path_error_max_mm", "playback: TCP distance from the taught path, max", 1e3 * path_err.peak, "mm"},
       {"playback_timed_error_rms_mm", "playback: TCP error at the matching taught time, RMS", 1e3 * timed_err.rms(), "mm"},
+      {"playback_timed_error_limit_mm", "playback: limit of the timed error from the drive delay (RMS speed x delay + margin)", 1e3 * budget.limit, "mm"},
+      {"playback_speed_rms", "playback: TCP speed, RMS", program.played_speed_.rms(), "m/s"},
+      {"drive_delay_ms", "drive delay predicted from the servo (delay cycles + half a held period)", 1e3 * budget.delay, "ms"},
+      {"playback_lag_ms", "playback: lag that best explains the timed error (fit)", 1e3 * lag, "ms"},
+      {"playback_lag_corrected_error_rms_mm", "playback: timed error with that lag removed, RMS", 1e3 * lag_rms, "mm"},
       {"playback_peak_speed", "playback: peak TCP speed", program.play_speed_, "m/s"},
       {"playback_duration_s", "playback duration", program.playback_ ? program.playback_->duration() : 0.0, "s"},
       {"residual_force_rms_dynamic", "residual contact force, dynamic compensation, RMS", program.residual_.rms(), "N"},
@@ -287,6 +336,13 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
     r.failed_checks.push_back("the run did not reach the end of playback");
   if (1e3 * path_err.rms() > c.max_playback_error_mm)
     r.failed_checks.push_back(fmt::format("playback path error {:.3f} mm RMS > {:g} mm", 1e3 * path_err.rms(), c.max_playback_error_mm));
+  if (timed_err.rms() > budget.limit)
+    r.failed_checks.push_back(fmt::format(
+        "playback timed error {:.3f} mm RMS > {:.3f} mm (RMS speed {:.2f} m/s x drive delay {:.2f} ms + margin)",
+        1e3 * timed_err.rms(), 1e3 * budget.limit, program.played_speed_.rms(), 1e3 * budget.delay));
+  if (program.playback_ && std::abs(lag - budget.delay) > budget.lag_tolerance)
+    r.failed_checks.push_back(fmt::format("playback lags the taught timing by {:.2f} ms, the drive predicts {:.2f} ms (+- {:.2f} ms)",
+                                          1e3 * lag, 1e3 * budget.delay, 1e3 * budget.lag_tolerance));
   if (program.residual_.rms() > c.max_residual_force_rms)
     r.failed_checks.push_back(fmt::format("residual force {:.3f} N RMS > {:g} N", program.residual_.rms(), c.max_residual_force_rms));
   if (program.residual_.peak > c.max_residual_force_peak)

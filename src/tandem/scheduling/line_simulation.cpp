@@ -124,9 +124,37 @@ CycleMetrics LineSimulation::Impl::run(Method method, std::uint64_t seed) {
     }
     for (auto& f : fail_draw[u(i)]) f = unif(rng);
   }
+  // Within-task pace (own stream, so the draws above are those of a uniform-pace run): per task,
+  // the working time spent on each of K equal stretches of the path, ∝ 1/speed, summing to 1.
+  const int segs = p.within_task_sigma > 0.0 ? p.pace_segments : 1;
+  std::vector<std::vector<double>> seg_time(u(n), std::vector<double>(u(segs), 1.0 / segs));
+  if (p.within_task_sigma > 0.0) {
+    std::mt19937_64 pace_rng(seed ^ 0x2545f4914f6cdd1dULL);
+    std::normal_distribution<double> z(0.0, 1.0);
+    for (auto& st : seg_time) {
+      double sum = 0.0;
+      for (auto& x : st) sum += x = std::exp(-p.within_task_sigma * z(pace_rng));
+      for (auto& x : st) x /= sum;
+    }
+  }
+  // Path parameter (0..1) reached after working fraction f of task i.
+  auto path_at = [&](int i, double f) {
+    const auto& st = seg_time[u(i)];
+    double acc = 0.0;
+    f = std::clamp(f, 0.0, 1.0);
+    for (int k = 0; k < segs; ++k) {
+      const double d = st[u(k)];
+      if (f <= acc + d || k == segs - 1)
+        return (k + std::clamp((f - acc) / d, 0.0, 1.0)) / segs;
+      acc += d;
+    }
+    return 1.0;
+  };
   std::mt19937_64 choice_rng(seed ^ 0x9e3779b97f4a7c15ULL);  // out-of-plan decisions
   std::mt19937_64 noise_rng(seed ^ 0x5851f42d4c957f2dULL);
-  std::normal_distribution<double> noise(0.0, p.tracker_noise);
+  // A scaled standard normal: std::normal_distribution requires sigma > 0, tracker_noise may be 0.
+  auto noise = [&, standard = std::normal_distribution<double>(0.0, 1.0)](
+                   std::mt19937_64& g) mutable { return p.tracker_noise * standard(g); };
 
   struct Running {
     int task = -1;
@@ -313,7 +341,7 @@ CycleMetrics LineSimulation::Impl::run(Method method, std::uint64_t seed) {
         const double el = t - r.start;
         const double pause_start = r.active * pause_at[u(r.task)];
         const double act = el < pause_start ? el : std::max(pause_start, el - pause[u(r.task)]);
-        const Vec3 hand = paths[u(r.task)].at(act / r.active) +
+        const Vec3 hand = paths[u(r.task)].at(path_at(r.task, act / r.active)) +
                           Vec3(noise(noise_rng), noise(noise_rng), noise(noise_rng));
         OeDtwEstimate e;
         if (dtw[u(r.task)]->update(hand, el, e) == Status::ok) r.predicted_end = t + e.remaining;

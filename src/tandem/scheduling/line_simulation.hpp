@@ -39,6 +39,12 @@ struct LineSimParams {
   double out_of_plan_probability = 0.3;     ///< an idle person takes a ready robot task
   double sample_period = 0.1;               ///< hand tracker period (OE-DTW input), s
   double tracker_noise = 0.005;             ///< m, per axis
+  /// Pace that varies within a task: the hand path is cut into `pace_segments` stretches of
+  /// equal path parameter, each done at its own log-normal speed (sigma `within_task_sigma`),
+  /// rescaled so the task's working time is unchanged (the per-task factor above). 0: the whole
+  /// task is a uniform time-scaling of the reference, the case OE-DTW's rate estimate is exact for.
+  double within_task_sigma = 0.0;
+  int pace_segments = 5;
   template <class V>
   void visit(V& v) {
     v("human_sigma", human_sigma, Range::closed(0.0, 1.0));
@@ -51,6 +57,8 @@ struct LineSimParams {
     v("out_of_plan_probability", out_of_plan_probability, Range::closed(0.0, 1.0));
     v("sample_period", sample_period, Range::open_closed(0.0, 1.0), "s");
     v("tracker_noise", tracker_noise, Range::non_negative(), "m");
+    v("within_task_sigma", within_task_sigma, Range::closed(0.0, 1.5));
+    v("pace_segments", pace_segments, Range::closed(1, 100));
   }
 };
 

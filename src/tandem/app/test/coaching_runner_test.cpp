@@ -23,12 +23,14 @@ TEST(CoachingRunner, SingleCorrectionIsDetectedRejoinedAndKeptInPlace) {
   EXPECT_EQ(run.metric("grasps_detected"), 1);
   EXPECT_EQ(run.metric("releases_detected"), 1);
   EXPECT_EQ(run.metric("rejoins"), 1);
-  // Tank, every period from the traces: never below δ, every joule accounted for (T changes by
-  // exactly what was stored minus what was drawn), and the stiffness rise after the release paid
-  // from it (the drawn energy is not zero).
+  // Tank, every period from the traces: every joule accounted for (T changes by exactly what was
+  // stored minus what was drawn), the eq. 4.27 plan always paid in full (no draw cut at δ; T ≥ δ
+  // itself is the tank's clamp and is not evidence), and the stiffness rise after the release
+  // paid from it (the drawn energy is not zero).
+  EXPECT_EQ(run.metric("tank_limited_draws"), 0);
+  EXPECT_LE(run.metric("spring_books_error_j"), 1e-9);
   double drawn = 0.0;
   for (std::size_t i = 0; i < run.tank.size(); ++i) {
-    ASSERT_GE(run.tank[i], run.tank_floor) << "t = " << run.t[i];
     ASSERT_GE(run.tank_stored[i], 0.0) << "t = " << run.t[i];
     ASSERT_GE(run.tank_drawn[i], 0.0) << "t = " << run.t[i];
     if (i > 0) {
@@ -49,10 +51,12 @@ TEST(CoachingRunner, SingleCorrectionIsDetectedRejoinedAndKeptInPlace) {
   EXPECT_GT(run.metric("braking_time_s"), 0.05);
   // The correction really moved the path (about the 8 cm lift).
   EXPECT_GT(run.metric("correction_size_mm"), 50.0);
-  // Joined path: constraints, start at the release point, end on the retained path.
+  // Joined path: the optimum of eq. 4.30 (an independent dense KKT solve, see the runner's
+  // tolerance), start at the release point, end on the retained path.
   ASSERT_EQ(run.joins.size(), 1u);
   const CoachingJoin& j = run.joins[0];
-  EXPECT_LE(j.constraint_residual, 1e-9);
+  EXPECT_LE(j.dense_deviation, 1e-8);  // measured 1.1e-10
+  EXPECT_GT(j.joined.size(), 100u);  // a real join, not a 3-sample tail
   EXPECT_LE((j.joined.front().position - j.release.position).norm(), 1e-9);
   const Vec3 step_opt = j.joined[0].position - j.joined[1].position;
   const Vec3 step_cr = j.release_prev.position - j.release.position;

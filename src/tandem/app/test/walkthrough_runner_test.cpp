@@ -23,8 +23,19 @@ TEST(WalkthroughScenario, TeachPlayBackAndCompensateAtPaintingSpeed) {
   EXPECT_GT(r.metric("playback_peak_speed"), 1.9);
   // While guiding, the handle follows the hand intent (a 600 N/m arm: ~2 cm at 10 N).
   EXPECT_LT(r.metric("teach_intent_following_rms_mm"), 30.0);
-  // Playback reproduces the taught path within 1 mm RMS.
-  EXPECT_LT(r.metric("playback_path_error_rms_mm"), 1.0);
+  // Playback reproduces the taught path (geometric distance, what a painter sees on the panel):
+  // the drive's error that is not its delay grows with the jerk, |q'''| / w^3 = 0.07 mm at the
+  // strokes' peak jerk (walkthrough_runner.cpp, timed_error_budget); measured 0.030 mm RMS.
+  // (The scenario's own check, 1 mm, is the painting tolerance.)
+  EXPECT_LT(r.metric("playback_path_error_rms_mm"), 0.1);
+  // In time, the TCP lags the taught timing by the drive delay: 2.5 ms predicted from the
+  // servo, 2.75 ms fitted; the timed error (2.5 mm RMS at 0.90 m/s RMS speed) stays within the
+  // runner's limit v_rms (d + T_c) + 0.1 mm, and what is left once the lag is removed is the
+  // jerk-driven part (< 0.1 mm as above).
+  EXPECT_NEAR(r.metric("playback_lag_ms"), r.metric("drive_delay_ms"), 1.0);
+  EXPECT_LT(r.metric("playback_timed_error_rms_mm"), r.metric("playback_timed_error_limit_mm"));
+  EXPECT_GT(r.metric("playback_timed_error_rms_mm"), 0.5 * r.metric("playback_speed_rms") * r.metric("drive_delay_ms"));
+  EXPECT_LT(r.metric("playback_lag_corrected_error_rms_mm"), 0.1);
   // Nobody touching at up to 2 m/s: dynamic compensation within 1 N RMS and 3 N peak, and far
   // better than static-only compensation on the same run.
   EXPECT_LE(r.metric("residual_force_rms_dynamic"), 1.0);

@@ -59,6 +59,86 @@ std::vector<double> stamps(std::size_t n, double dt) {
   return t;
 }
 
+// Known answers worked out by hand (points on the x axis, so d(i, j) = |q_i − r_j|; 1-based
+// g(i, j) as in oe_dtw.hpp). Each comment lists the column after that sample and the open-end
+// costs g(n, j) / (n + j).
+Vec3 x(double v) { return Vec3(v, 0.0, 0.0); }
+std::vector<Vec3> on_x(std::initializer_list<double> v) {
+  std::vector<Vec3> out;
+  for (double a : v) out.push_back(x(a));
+  return out;
+}
+
+TEST(OeDtw, KnownAnswerForAQueryThatFollowsTheReference) {
+  // r = 0 1 2 3, times 0 1 2 3 s.
+  OeDtw dtw(on_x({0, 1, 2, 3}), {0.0, 1.0, 2.0, 3.0});
+  OeDtwEstimate e;
+  // q1 = 0: d = 0 1 2 3; g = 0, 0+1, 1+2, 3+3 = 0 1 3 6; /2 /3 /4 /5 -> j* = 1 (cost 0).
+  ASSERT_EQ(dtw.update(x(0), 0.0, e), Status::ok);
+  EXPECT_EQ(dtw.column(), (std::vector<double>{0, 1, 3, 6}));
+  EXPECT_EQ(e.match, 0);
+  EXPECT_EQ(e.cost, 0.0);
+  EXPECT_EQ(e.remaining_nominal, 3.0);
+  EXPECT_EQ(e.remaining, 3.0);  // nothing done yet: rate 1
+  // q2 = 1 at 2 s (half the reference's pace): d = 1 0 1 2;
+  // g(2,1) = 0+1 = 1; g(2,2) = min(1+0, 0+2·0, 1+0) = 0; g(2,3) = min(3+1, 1+2·1, 0+1) = 1;
+  // g(2,4) = min(6+2, 3+2·2, 1+2) = 3 -> 1/3 0/4 1/5 3/6 -> j* = 2 (0-based 1), cost 0.
+  ASSERT_EQ(dtw.update(x(1), 2.0, e), Status::ok);
+  EXPECT_EQ(dtw.column(), (std::vector<double>{1, 0, 1, 3}));
+  EXPECT_EQ(e.match, 1);
+  EXPECT_EQ(e.cost, 0.0);
+  EXPECT_DOUBLE_EQ(e.progress, 1.0 / 3.0);
+  EXPECT_EQ(e.remaining_nominal, 2.0);
+  EXPECT_EQ(e.remaining, 4.0);  // 2 s of reference left at the observed pace 2 s / 1 s
+}
+
+TEST(OeDtw, KnownAnswerForASkippedSampleAndAQueryBeyondTheEnd) {
+  OeDtw dtw(on_x({0, 1, 2, 3}), {0.0, 1.0, 2.0, 3.0});
+  OeDtwEstimate e;
+  dtw.update(x(0), 0.0, e);  // g = 0 1 3 6 (as above)
+  // q2 = 2 (the person skipped r_2): d = 2 1 0 1; g(2,1) = 0+2 = 2; g(2,2) = min(1+1, 0+2, 2+1)
+  // = 2; g(2,3) = min(3+0, 1+0, 2+0) = 1; g(2,4) = min(6+1, 3+2, 1+1) = 2
+  // -> 2/3 2/4 1/5 2/6 -> j* = 3 (0-based 2), cost 0.2: the diagonal step costs 2d, here 0.
+  dtw.update(x(2), 1.0, e);
+  EXPECT_EQ(dtw.column(), (std::vector<double>{2, 2, 1, 2}));
+  EXPECT_EQ(e.match, 2);
+  EXPECT_DOUBLE_EQ(e.cost, 0.2);
+  // q3 = 5, beyond the end: d = 5 4 3 2; g(3,1) = 2+5 = 7; g(3,2) = min(2+4, 2+8, 7+4) = 6;
+  // g(3,3) = min(1+3, 2+6, 6+3) = 4; g(3,4) = min(2+2, 1+4, 4+2) = 4 -> 7/4 6/5 4/6 4/7
+  // -> j* = 4 (the end), progress 1, nothing left.
+  dtw.update(x(5), 2.0, e);
+  EXPECT_EQ(dtw.column(), (std::vector<double>{7, 6, 4, 4}));
+  EXPECT_EQ(e.match, 3);
+  EXPECT_DOUBLE_EQ(e.cost, 4.0 / 7.0);
+  EXPECT_EQ(e.progress, 1.0);
+  EXPECT_EQ(e.remaining, 0.0);
+}
+
+TEST(OeDtw, KnownAnswerForAPauseAtTheStart) {
+  // r = 0 1 2 at 0 1 2 s; the person waits at the start (three samples at 0), then moves on.
+  OeDtw dtw(on_x({0, 1, 2}), {0.0, 1.0, 2.0});
+  OeDtwEstimate e;
+  // q1 = 0: g = 0 1 3. q2 = 0: g(2,1) = 0; g(2,2) = min(1+1, 0+2, 0+1) = 1; g(2,3) =
+  // min(3+2, 1+4, 1+2) = 3. q3 = 0: the same column 0 1 3. All match j* = 1: progress 0.
+  for (int k = 0; k < 3; ++k) {
+    dtw.update(x(0), k, e);
+    EXPECT_EQ(dtw.column(), (std::vector<double>{0, 1, 3})) << "sample " << k + 1;
+    EXPECT_EQ(e.match, 0);
+    EXPECT_EQ(e.remaining, 2.0);  // no progress yet: the nominal remainder, rate 1
+  }
+  // q4 = 1 at 3 s: d = 1 0 1; g(4,1) = 0+1 = 1; g(4,2) = min(1+0, 0+0, 1+0) = 0;
+  // g(4,3) = min(3+1, 1+2, 0+1) = 1 -> 1/5 0/6 1/7 -> j* = 2 (0-based 1), cost 0.
+  dtw.update(x(1), 3.0, e);
+  EXPECT_EQ(dtw.column(), (std::vector<double>{1, 0, 1}));
+  EXPECT_EQ(e.match, 1);
+  EXPECT_EQ(e.cost, 0.0);
+  // The pause makes the observed pace 3 s per reference second: 1 s left becomes 3 s, although
+  // a person who now goes on at the reference pace needs 1 s. The rate estimate assumes a
+  // uniform pace; see LineSimulation's within-task pace for what this costs on a line.
+  EXPECT_EQ(e.remaining_nominal, 1.0);
+  EXPECT_EQ(e.remaining, 3.0);
+}
+
 TEST(OeDtw, IncrementalEqualsFullRecomputationAtEveryStep) {
   std::mt19937 rng(42);
   for (int trial = 0; trial < 6; ++trial) {
