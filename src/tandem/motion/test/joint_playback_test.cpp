@@ -157,6 +157,11 @@ TEST(JointPlayback, ReproducesAPathTaughtWithinTheLimitsToWellUnderAMillimetre) 
   std::printf("[ measured ] within limits: TCP RMS against the noise-free motion %.4f mm\n",
               rms_truth * 1e3);
   EXPECT_LE(rms_truth, 1e-3);
+  // Tighter, from the recording noise: the taught poses scatter about 0.05 mm RMS around the
+  // truth (the RMS against them, measured 0.052 mm), and the 401 knots average ~20 samples each,
+  // which leaves ~0.05 / sqrt(20) = 0.011 mm plus the fit's own error: measured 0.017 mm. A
+  // playback that passed the samples' noise through would sit near 0.05 mm.
+  EXPECT_LE(rms_truth, 0.035e-3);
 }
 
 TEST(JointPlayback, SpeedScaleStretchesTimeUniformly) {

@@ -3,6 +3,7 @@
 #include "tandem/scheduling/oe_dtw.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -179,26 +180,40 @@ TEST(OeDtw, ExactPrefixMatchesItsLastSample) {
   }
 }
 
-TEST(OeDtw, SlowerExecutionScalesTheRemainingTime) {
-  // A smooth 10 s reference at 10 Hz; the person does it 1.5 times slower (15 s), with noise.
+TEST(OeDtw, SlowerAndFasterExecutionsScaleTheRemainingTime) {
+  // A smooth 10 s reference at 10 Hz; the person does it 1.5 times slower (15 s) or 0.7 times
+  // (7 s), with 3 mm tracker noise, five noise seeds each.
   auto path = [](double s) -> Vec3 {
     return Vec3(0.3 * std::sin(2.0 * s), 0.2 * std::cos(3.0 * s), 0.1 * s);
   };
   std::vector<Vec3> ref;
   for (int j = 0; j <= 100; ++j) ref.push_back(path(0.1 * j));
   OeDtw dtw(ref, stamps(101, 0.1));
-  std::mt19937 rng(9);
-  std::normal_distribution<double> noise(0.0, 0.003);
-  OeDtwEstimate e;
-  double worst = 0.0;
-  for (int k = 0; k <= 150; ++k) {
-    const double t = 0.1 * k;  // wall time of the slower execution
-    dtw.update(path(t / 1.5) + Vec3(noise(rng), noise(rng), noise(rng)), t, e);
-    const double truth = 15.0 - t;
-    if (t >= 3.0 && t <= 12.0) worst = std::max(worst, std::abs(e.remaining - truth));
-  }
-  EXPECT_LT(worst, 1.0);  // s, over 20-80 % of the task
-  EXPECT_GT(e.progress, 0.95);
+  double worst_all = 0.0;
+  for (double scale : {1.5, 0.7})
+    for (std::uint32_t seed = 1; seed <= 5; ++seed) {
+      std::mt19937 rng(seed);
+      std::normal_distribution<double> noise(0.0, 0.003);
+      OeDtwEstimate e;
+      dtw.reset();
+      double worst = 0.0;
+      const double total = 10.0 * scale;
+      const int n = static_cast<int>(std::lround(total / 0.1));
+      for (int k = 0; k <= n; ++k) {
+        const double t = 0.1 * k;  // wall time of the execution
+        dtw.update(path(t / scale) + Vec3(noise(rng), noise(rng), noise(rng)), t, e);
+        if (t >= 0.2 * total && t <= 0.8 * total)
+          worst = std::max(worst, std::abs(e.remaining - (total - t)));
+      }
+      worst_all = std::max(worst_all, worst);
+      // remaining = (T - tau) e / tau for a match at reference time tau after e s: at 20 % into
+      // the slower execution (tau = 2 s, e = 3 s, T = 10 s) one reference sample (0.1 s) of
+      // match error moves it by e T / tau^2 x 0.1 = 0.75 s. 0.6 s asks for less than a sample
+      // there (measured worst 0.455 s over both paces and the five seeds).
+      EXPECT_LT(worst, 0.6) << "scale " << scale << " seed " << seed;
+      EXPECT_GT(e.progress, 0.95) << "scale " << scale << " seed " << seed;
+    }
+  std::printf("[ measured ] worst remaining-time error over 20-80 %%: %.3f s\n", worst_all);
 }
 
 TEST(OeDtw, UpdateDoesNotAllocateAndSkipsNaN) {
