@@ -135,8 +135,9 @@ function(tandem_module name)
                           ${M_TEST_DEPS} GTest::gtest_main)
     tandem_use_pch(tandem_${name}_tests test)
     tandem_use_unity(tandem_${name}_tests)
+    # Each test is labelled with its module (ctest -L safety, -LE app).
     gtest_discover_tests(tandem_${name}_tests DISCOVERY_TIMEOUT 60
-                         WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+                         WORKING_DIRECTORY ${PROJECT_BINARY_DIR} PROPERTIES LABELS ${name})
   endif()
 endfunction()
 

@@ -4,7 +4,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all deps configure build demo test test-sanitize bench format clean
+.PHONY: all deps configure build demo test test-sanitize test-sanitize-ci bench format clean
 
 all: build
 
@@ -31,6 +31,14 @@ test: build
 SANITIZE_DIR ?= build-sanitize
 SANITIZE ?= address,undefined
 SANITIZE_CTEST_FLAGS ?=
+# What to build there (default: everything but the benchmarks).
+SANITIZE_TARGETS ?= all
+# The CI subset (.ci/run): the algorithm and simulation modules' tests, not app/ (the CLI and
+# whole-scenario runs, the slowest to build and to run under ASan). `make test-sanitize` alone
+# runs everything.
+SANITIZE_CI_TARGETS = tandem_core_tests tandem_model_tests tandem_estimation_tests \
+  tandem_motion_tests tandem_interaction_tests tandem_scheduling_tests \
+  tandem_prediction_tests tandem_safety_tests tandem_sim_tests
 # halt_on_error: the first report ends the binary; detect_leaks: leaks are reports too.
 SANITIZE_ENV = ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
                UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
@@ -41,8 +49,11 @@ $(SANITIZE_DIR)/CMakeCache.txt: | deps
 	  -DTANDEM_SANITIZE=$(SANITIZE) -DTANDEM_BENCH=OFF $(CMAKE_FLAGS)
 
 test-sanitize: $(SANITIZE_DIR)/CMakeCache.txt
-	$(SANITIZE_ENV) cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	$(SANITIZE_ENV) cmake --build $(SANITIZE_DIR) -j $(JOBS) --target $(SANITIZE_TARGETS)
 	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_FLAGS)
+
+test-sanitize-ci:
+	$(MAKE) test-sanitize SANITIZE_TARGETS="$(SANITIZE_CI_TARGETS)" SANITIZE_CTEST_FLAGS="-LE app -E _NOT_BUILT"
 
 bench: build
 	./$(BUILD_DIR)/bench/tandem_bench $(BENCH_FLAGS)
