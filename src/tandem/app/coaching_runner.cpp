@@ -285,9 +285,13 @@ class CoachingProgram : public sim::CellController {
     have_tank_ = true;
     // A draw the tank could not pay in full gives T − δ and leaves T at δ (energy_tank.hpp): the
     // eq. 4.27 plan asked for more than was there (the error exceeded the bound of eq. 4.24).
-    // T ≥ δ itself is the tank's clamp and proves nothing; this count can be non-zero.
-    if (co.tank.drawn > 0.0 && co.tank.tank_energy - tank_floor_ <= kTankFloorRounding)
-      ++limited_draws_;
+    // Once at δ, the next periods of the interval get nothing (drawn = 0) although the plan's
+    // rate at the present error still asks for energy: those count too. T ≥ δ itself is the
+    // tank's clamp and proves nothing; this count can be non-zero.
+    const bool at_floor = co.tank.tank_energy - tank_floor_ <= kTankFloorRounding;
+    const bool asks = co.tank.stiffening && !co.tank.waiting &&
+                      co.tank.rate.dot(co.error.cwiseAbs2()) > 0.0;
+    if (at_floor && (co.tank.drawn > 0.0 || asks)) ++limited_draws_;
     // The spring's books: what the stiffness rise of this period puts into the spring at the
     // period's error, ½ Σ Δk_i x̃_i² (eq. 4.25), is what was drawn. Not in a period with a grasp or
     // release (soften() lowers K_d after the update).
