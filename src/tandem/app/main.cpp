@@ -299,10 +299,13 @@ int main(int argc, char** argv) {
     if (*schedule) return app::run_schedule_command(sched_opts);
     if (const auto rc = app::run_prediction_command()) return *rc;
   } catch (const ConfigError& e) {
+    // Every bad-input path of every command ends here: the loaders and option checks throw
+    // ConfigError (file, line, key, value, what is allowed), never anything else.
     std::cerr << "error: " << e.what() << std::endl;
     return kBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << std::endl;
+    // Not the input: the run could not complete (a write failed, an internal fault).
+    std::cerr << "error: the run could not complete: " << e.what() << std::endl;
     return kChecksFailed;
   }
   return kOk;

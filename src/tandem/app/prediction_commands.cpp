@@ -1,6 +1,7 @@
 #include "tandem/app/prediction_commands.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -43,10 +44,13 @@ struct Table {
   std::string file;
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;
+  std::vector<int> lines;  ///< 0-based line of each row in the file (blank lines are skipped)
   std::size_t col(const std::string& name) const {
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end())
-      throw ConfigError(file, name, "missing column", "a header with column '" + name + "'", 1);
+      throw ConfigError(file, name, "missing column", "a header with column '" + name + "'", 0);
+    if (std::find(it + 1, header.end(), name) != header.end())
+      throw ConfigError(file, name, "two columns of that name", "each column once", 0);
     return static_cast<std::size_t>(it - header.begin());
   }
 };
@@ -59,7 +63,7 @@ Table read_table(const fs::path& path, bool nan_ok) {
   std::string line;
   if (!std::getline(in, line)) throw ConfigError::file_problem(t.file, "empty file");
   t.header = split_csv(line);
-  int ln = 1;
+  int ln = 0;  // 0-based, as ConfigError expects
   while (std::getline(in, line)) {
     ++ln;
     if (line.empty()) continue;
@@ -81,6 +85,7 @@ Table read_table(const fs::path& path, bool nan_ok) {
       row[i] = v;
     }
     t.rows.push_back(std::move(row));
+    t.lines.push_back(ln);
   }
   return t;
 }
@@ -177,78 +182,107 @@ nlohmann::json make_reaching_data(const ReachingDataOptions& o) {
 
 ReachingDataset load_reaching_data(const fs::path& dir) {
   const fs::path meta_file = dir / "dataset.json";
+  const std::string mf = meta_file.string();
   std::ifstream mi(meta_file);
-  if (!mi)
-    throw ConfigError::file_problem(meta_file.string(), "cannot open file (not a dataset folder?)");
+  if (!mi) throw ConfigError::file_problem(mf, "cannot open file (not a dataset folder?)");
   nlohmann::json meta;
   try {
     mi >> meta;
-  } catch (const std::exception& e) {
-    throw ConfigError::file_problem(meta_file.string(), std::string("not valid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    throw ConfigError::file_problem(mf, std::string("not valid JSON: ") + e.what());
   }
-  if (meta.value("format", "") != "tandem-reaching-data 1")
-    throw ConfigError(meta_file.string(), "format", meta.value("format", "(none)"),
-                      "'tandem-reaching-data 1'");
+  // Typed look-ups only: json::value() throws its own type_error for a key of another type.
+  if (!meta.is_object()) throw ConfigError(mf, "(document)", meta.dump(), "a JSON object");
+  const auto format = meta.find("format");
+  if (format == meta.end() || !format->is_string() ||
+      format->get<std::string>() != "tandem-reaching-data 1")
+    throw ConfigError(mf, "format", format == meta.end() ? "(none)" : format->dump(),
+                      "\"tandem-reaching-data 1\"");
   ReachingDataset d;
-  d.seed = meta.value("seed", 0ull);
+  if (const auto seed = meta.find("seed"); seed != meta.end()) {
+    if (!seed->is_number_unsigned())
+      throw ConfigError(mf, "seed", seed->dump(), "a non-negative integer");
+    d.seed = seed->get<std::uint64_t>();
+  }
+  // Every column is found by its header name: files with reordered or extra columns read right.
   const Table people = read_table(dir / "people.csv", false);
-  const std::size_t c_phase = people.col("robot_phase");
-  const int n = static_cast<int>(people.rows.size());
-  if (n < 1) throw ConfigError(people.file, "rows", "0", "at least one person", 2);
+  const std::size_t pp = people.col("person"), c_phase = people.col("robot_phase");
+  if (people.rows.empty()) throw ConfigError(people.file, "rows", "0", "at least one person", 0);
+  const int n = static_cast<int>(std::min<std::size_t>(people.rows.size(), 1u << 20));
+  if (people.rows.size() > static_cast<std::size_t>(n))
+    throw ConfigError(people.file, "rows", std::to_string(people.rows.size()),
+                      fmt::format("at most {} people", n), 0);
   d.sessions.resize(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
-    if (static_cast<int>(people.rows[static_cast<std::size_t>(i)][0]) != i)
-      throw ConfigError(people.file, "person", num(people.rows[static_cast<std::size_t>(i)][0]),
-                        fmt::format("{} (rows in order)", i), i + 2);
+    const auto& row = people.rows[static_cast<std::size_t>(i)];
+    if (row[pp] != i)
+      throw ConfigError(people.file, "person", num(row[pp]), fmt::format("{} (rows in order)", i),
+                        people.lines[static_cast<std::size_t>(i)]);
     EllipsePathParams rp;
-    rp.phase = people.rows[static_cast<std::size_t>(i)][c_phase];
+    rp.phase = row[c_phase];
     d.robot.push_back(rp);
     d.sessions[static_cast<std::size_t>(i)].person.id = i;
   }
-  auto person_of = [&](const Table& t, const std::vector<double>& row, std::size_t r) {
-    const double p = row[0];
-    if (p != std::floor(p) || p < 0 || p >= n)
-      throw ConfigError(t.file, "person", num(p), fmt::format("0..{}", n - 1),
-                        static_cast<int>(r) + 2);
-    return static_cast<std::size_t>(p);
+  // An integer column of row r in [lo, hi], checked before any cast (a cast of a value out of
+  // int's range is undefined behaviour).
+  auto integer = [](const Table& t, std::size_t r, std::size_t c, double lo, double hi) {
+    const double v = t.rows[r][c];
+    if (!(v >= lo && v <= hi) || v != std::floor(v))
+      throw ConfigError(t.file, t.header[c], num(v),
+                        fmt::format("an integer in [{:g}, {:g}]", lo, hi), t.lines[r]);
+    return static_cast<int>(v);
+  };
+  auto flag = [](const Table& t, std::size_t r, std::size_t c) {
+    const double v = t.rows[r][c];
+    if (v != 0.0 && v != 1.0)
+      throw ConfigError(t.file, t.header[c], num(v), "0 or 1", t.lines[r]);
+    return v == 1.0;
+  };
+  auto finite = [](const Table& t, std::size_t r, std::size_t c) {
+    const double v = t.rows[r][c];
+    if (!std::isfinite(v))
+      throw ConfigError(t.file, t.header[c], num(v), "a finite number", t.lines[r]);
+    return v;
+  };
+  auto point = [](const Table& t, std::size_t r, const std::array<std::size_t, 3>& c) {
+    return Vec3(t.rows[r][c[0]], t.rows[r][c[1]], t.rows[r][c[2]]);
+  };
+  auto columns3 = [](const Table& t, const std::string& prefix) {
+    return std::array<std::size_t, 3>{t.col(prefix + "x"), t.col(prefix + "y"),
+                                      t.col(prefix + "z")};
   };
   const Table mv = read_table(dir / "movements.csv", false);
-  const std::size_t mt = mv.col("target"), ms = mv.col("t_start"), me = mv.col("t_end"),
-                    mfx = mv.col("from_x"), mtx = mv.col("to_x"), mc = mv.col("corrected"),
-                    mi_ = mv.col("index");
+  const std::size_t mp = mv.col("person"), mt = mv.col("target"), ms = mv.col("t_start"),
+                    me = mv.col("t_end"), mc = mv.col("corrected"), mi_ = mv.col("index");
+  const auto mfrom = columns3(mv, "from_"), mto = columns3(mv, "to_");
   for (std::size_t r = 0; r < mv.rows.size(); ++r) {
-    const auto& row = mv.rows[r];
-    auto& s = d.sessions[person_of(mv, row, r)];
+    auto& s = d.sessions[static_cast<std::size_t>(integer(mv, r, mp, 0, n - 1))];
     sim::ReachingMovement m;
-    m.index = static_cast<int>(row[mi_]);
+    m.index = integer(mv, r, mi_, 0, 1e9);
     if (m.index != static_cast<int>(s.movements.size()))
-      throw ConfigError(mv.file, "index", num(row[mi_]),
+      throw ConfigError(mv.file, "index", num(mv.rows[r][mi_]),
                         fmt::format("{} (movements in order)", s.movements.size()),
-                        static_cast<int>(r) + 2);
-    const int code = static_cast<int>(row[mt]);
-    if (code < 0 || code > 2 || row[mt] != code)
-      throw ConfigError(mv.file, "target", num(row[mt]), "0 (robot), 1 (object) or 2 (home)",
-                        static_cast<int>(r) + 2);
-    m.target = static_cast<ReachTarget>(code);
-    m.t_start = row[ms];
-    m.t_end = row[me];
-    m.from = Vec3(row[mfx], row[mfx + 1], row[mfx + 2]);
-    m.to = Vec3(row[mtx], row[mtx + 1], row[mtx + 2]);
-    m.corrected = row[mc] != 0;
+                        mv.lines[r]);
+    m.target = static_cast<ReachTarget>(integer(mv, r, mt, 0, 2));
+    m.t_start = mv.rows[r][ms];
+    m.t_end = mv.rows[r][me];
+    m.from = point(mv, r, mfrom);
+    m.to = point(mv, r, mto);
+    m.corrected = flag(mv, r, mc);
     s.movements.push_back(m);
   }
   const Table fr = read_table(dir / "frames.csv", true);
-  const std::size_t fs_ = fr.col("stamp"), fx = fr.col("x"), fv = fr.col("valid"),
-                    ftx = fr.col("true_x"), fm = fr.col("movement");
+  const std::size_t fp = fr.col("person"), fs_ = fr.col("stamp"), fv = fr.col("valid"),
+                    fm = fr.col("movement");
+  const auto fx = columns3(fr, ""), ftx = columns3(fr, "true_");
   for (std::size_t r = 0; r < fr.rows.size(); ++r) {
-    const auto& row = fr.rows[r];
-    auto& s = d.sessions[person_of(fr, row, r)];
+    auto& s = d.sessions[static_cast<std::size_t>(integer(fr, r, fp, 0, n - 1))];
     sim::ReachingFrame f;
-    f.stamp = row[fs_];
-    f.measured = Vec3(row[fx], row[fx + 1], row[fx + 2]);
-    f.valid = row[fv] != 0;
-    f.truth = Vec3(row[ftx], row[ftx + 1], row[ftx + 2]);
-    f.movement = static_cast<int>(row[fm]);
+    f.stamp = finite(fr, r, fs_);
+    f.measured = point(fr, r, fx);
+    f.valid = flag(fr, r, fv);
+    f.truth = point(fr, r, ftx);
+    f.movement = integer(fr, r, fm, -1, static_cast<double>(s.movements.size()) - 1);
     s.frames.push_back(f);
   }
   return d;
@@ -977,8 +1011,9 @@ std::optional<int> run_prediction_command() {
   if (c.train && *c.train) {
     c.tr.train.hidden = c.hidden;
     for (int h : c.hidden)
-      if (h < 1 || h > 4096)
-        throw ConfigError("--hidden", "hidden", std::to_string(h), "widths in [1, 4096]");
+      if (h < 1 || h > prediction::kMaxLayerWidth)
+        throw ConfigError("--hidden", "hidden", std::to_string(h),
+                          fmt::format("widths in [1, {}]", prediction::kMaxLayerWidth));
     const auto j = train_predictor(c.tr);
     if (c.json_train)
       std::cout << j.dump() << std::endl;

@@ -79,7 +79,12 @@ int run_schedule_command(const ScheduleOptions& o) {
   const Schedule plan = solve_schedule(m, {}, {}, &stats);
   const double solve_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!plan.feasible()) throw std::runtime_error("no schedule found for " + o.tasks.string());
+  // The loader has checked that every task can be done and the precedences have no cycle, so a
+  // plan exists; none found means the solver's limits were hit on this model: an input problem.
+  if (!plan.feasible())
+    throw ConfigError(o.tasks.string(), "tasks",
+                      fmt::format("{} tasks, {} workers", m.task_count(), m.worker_count()),
+                      "a task model the layer-1 MILP solves within its limits (no schedule found)");
 
   const auto folder = make_run_folder(o.runs_root, "schedule-" + m.name);
   write_text_file(folder / "gantt.svg",

@@ -23,7 +23,9 @@ RunResult run_scheduling(const Scenario& s, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const Schedule plan = solve_schedule(m);
   const double solve_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!plan.feasible()) throw std::runtime_error("no schedule found for " + sc.tasks);
+  if (!plan.feasible())  // see run_schedule_command: an input problem
+    throw ConfigError(s.source_file.string(), "scheduling.tasks", sc.tasks,
+                      "a task model the layer-1 MILP solves within its limits (no schedule found)");
 
   MilpParams replan;
   replan.max_nodes = sc.replan_max_nodes;  // bounded work per re-plan; the best found is used

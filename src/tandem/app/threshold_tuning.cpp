@@ -1,7 +1,7 @@
 #include "tandem/app/threshold_tuning.hpp"
 
 #include <algorithm>
-#include <cmath>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -21,71 +21,99 @@ std::vector<std::string> split(const std::string& line) {
   while (std::getline(ss, cell, ',')) out.push_back(cell);
   return out;
 }
+/// A whole cell as a finite number (surrounding blanks allowed; "1abc" or "0x1p3" are not).
 bool parse_number(const std::string& s, double& v) {
-  try {
-    std::size_t used = 0;
-    v = std::stod(s, &used);
-    return used > 0 && std::isfinite(v);
-  } catch (const std::exception&) {
-    return false;
-  }
+  const std::size_t b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return false;
+  const std::size_t e = s.find_last_not_of(" \t") + 1;
+  const char* first = s.data() + b;
+  const char* last = s.data() + e;
+  if (*first == '+') ++first;  // from_chars does not take a leading '+'
+  const auto [ptr, ec] = std::from_chars(first, last, v);
+  return ec == std::errc() && ptr == last && std::isfinite(v);
 }
 }  // namespace
 
 PsiLog read_psi_log(const std::filesystem::path& file, double period_if_no_time, double skip_seconds) {
+  const std::string name = file.string();
+  if (!(std::isfinite(period_if_no_time) && period_if_no_time > 0))
+    throw ConfigError("--period", "period", fmt::format("{}", period_if_no_time), "a sample period > 0 s");
+  if (!(std::isfinite(skip_seconds) && skip_seconds >= 0))
+    throw ConfigError("--skip", "skip", fmt::format("{}", skip_seconds), "a time >= 0 s");
   std::ifstream in(file);
-  if (!in) throw ConfigError::file_problem(file.string(), "cannot open file");
+  if (!in) throw ConfigError::file_problem(name, "cannot open file");
   PsiLog log;
   log.sample_period = period_if_no_time;
+  std::vector<int> lines;  // 0-based line of each sample, for messages
   std::string line;
+  int line_no = -1;
   // Files written on Windows end lines with \r\n: drop the \r.
   const auto next_line = [&] {
     if (!std::getline(in, line)) return false;
+    ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     return true;
   };
-  next_line();
+  if (!next_line()) throw ConfigError::file_problem(name, "empty file: expected a 'psi' column or one number per line");
   const auto header = split(line);
   int psi_col = -1, t_col = -1;
   for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i] == "psi") psi_col = static_cast<int>(i);
-    if (header[i] == "t") t_col = static_cast<int>(i);
+    const int c = static_cast<int>(i);
+    if ((header[i] == "psi" && psi_col >= 0) || (header[i] == "t" && t_col >= 0))
+      throw ConfigError(name, header[i], "two columns of that name", "each column once", line_no);
+    if (header[i] == "psi") psi_col = c;
+    if (header[i] == "t") t_col = c;
   }
   double v = 0;
   std::vector<double> times;
-  int line_no = 1;
   if (psi_col < 0) {  // one number per line, no header
     if (!parse_number(line, v))
-      throw ConfigError(file.string(), "psi", line, "a CSV with a 'psi' column, or one number per line", 0);
+      throw ConfigError(name, "psi", line, "a CSV with a 'psi' column, or one number per line", line_no);
     log.psi.push_back(v);
+    lines.push_back(line_no);
   }
   while (next_line()) {
-    ++line_no;
     if (line.empty()) continue;
     if (psi_col < 0) {
-      if (!parse_number(line, v)) throw ConfigError(file.string(), "psi", line, "a finite number", line_no - 1);
+      if (!parse_number(line, v)) throw ConfigError(name, "psi", line, "a finite number", line_no);
       log.psi.push_back(v);
+      lines.push_back(line_no);
       continue;
     }
     const auto cells = split(line);
     if (static_cast<int>(cells.size()) <= psi_col || !parse_number(cells[static_cast<std::size_t>(psi_col)], v))
-      throw ConfigError(file.string(), "psi", line, "a finite number in the psi column", line_no - 1);
+      throw ConfigError(name, "psi", line, "a finite number in the psi column", line_no);
     log.psi.push_back(v);
-    if (t_col >= 0 && static_cast<int>(cells.size()) > t_col && parse_number(cells[static_cast<std::size_t>(t_col)], v))
+    lines.push_back(line_no);
+    if (t_col >= 0) {
+      if (static_cast<int>(cells.size()) <= t_col || !parse_number(cells[static_cast<std::size_t>(t_col)], v))
+        throw ConfigError(name, "t", line, "a finite time (s) in the t column", line_no);
       times.push_back(v);
+    }
   }
-  if (times.size() >= 2 && times.size() == log.psi.size()) {
+  if (times.size() >= 2) {
     const double T = (times.back() - times.front()) / static_cast<double>(times.size() - 1);
-    if (!(T > 0)) throw ConfigError(file.string(), "t", fmt::format("{}", T), "increasing time stamps");
+    if (!(T > 0 && std::isfinite(T)))
+      throw ConfigError(name, "t", fmt::format("{}", T), "increasing time stamps", lines.back());
     log.sample_period = T;
   }
   // The first skip_seconds (e.g. grasping, the robot at rest), and leading zeros (the time before
   // the robot was guided: ψ is not computed there), are not data.
   auto first = std::find_if(log.psi.begin(), log.psi.end(), [](double x) { return x != 0.0; });
-  const auto by_time = static_cast<std::ptrdiff_t>(std::llround(std::max(0.0, skip_seconds) / log.sample_period));
+  const double by_time_f = std::min(skip_seconds / log.sample_period, 1e15);  // no overflow below
+  const auto by_time = static_cast<std::ptrdiff_t>(std::llround(by_time_f));
   if (by_time > first - log.psi.begin()) first = log.psi.begin() + std::min<std::ptrdiff_t>(by_time, std::ssize(log.psi));
   log.skipped_leading = static_cast<std::size_t>(first - log.psi.begin());
   log.psi.erase(log.psi.begin(), first);
+  lines.erase(lines.begin(), lines.begin() + static_cast<std::ptrdiff_t>(log.skipped_leading));
+  // What the fit needs, checked here where the line is known (the fit only knows the index).
+  if (log.psi.empty())
+    throw ConfigError(name, "psi", fmt::format("no samples after the {} skipped", log.skipped_leading),
+                      "at least one psi sample after --skip and the leading zeros", line_no);
+  for (std::size_t i = 0; i < log.psi.size(); ++i)
+    if (!(log.psi[i] > 0))
+      throw ConfigError(name, "psi", fmt::format("{}", log.psi[i]),
+                        "a number > 0 (a log-normal law has no mass at psi <= 0; trim such samples)", lines[i]);
   return log;
 }
 

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 namespace tandem {
 
@@ -16,17 +18,42 @@ namespace {
 std::string where(const std::string& file, int line) {
   return line >= 0 ? fmt::format("{}:{}", file, line + 1) : file;
 }
+
+/// Values quoted from a file may hold anything: the message stays one printable line (control
+/// bytes escaped) of bounded length, so a corrupt file cannot flood or split the error output.
+std::string one_line(const std::string& text, std::size_t max_chars = 4000) {
+  std::string out;
+  out.reserve(std::min(text.size(), max_chars) + 8);
+  for (const char ch : text) {
+    if (out.size() >= max_chars) {
+      out += "...";
+      break;
+    }
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if (c == '\t')
+      out += ' ';
+    else if (c < 0x20 || c == 0x7f)
+      out += fmt::format("\\x{:02x}", c);
+    else
+      out += ch;
+  }
+  return out;
+}
 }  // namespace
 
 ConfigError::ConfigError(std::string file, std::string key, std::string value, std::string allowed,
                          int line)
     : ConfigError(fmt::format("{}: key '{}': value '{}' is not allowed; expected {}",
-                              where(file, line), key, value, allowed),
+                              where(file, line), one_line(key, 200), one_line(value, 200), allowed),
                   file, key, value, allowed) {}
 
 ConfigError::ConfigError(std::string message, std::string file, std::string key, std::string value,
                          std::string allowed)
-    : std::runtime_error(std::move(message)),
+    : std::runtime_error(one_line(message)),
       file_(std::move(file)),
       key_(std::move(key)),
       value_(std::move(value)),
@@ -114,14 +141,83 @@ ConfigNode ConfigNode::parse_file(const std::filesystem::path& path) {
   return parse_string(ss.str(), path.string());
 }
 
+namespace {
+
+/// First pass over the parser's events: one document, and no aliases. An alias makes two keys
+/// share one node (a change to one silently changes the other), a self-reference (`&a [*a]`)
+/// makes the tree cyclic and a chain of them grows exponentially when walked; configuration
+/// files have no use for any of it.
+class StructureCheck : public YAML::EventHandler {
+ public:
+  explicit StructureCheck(std::string file) : file_(std::move(file)) {}
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t) override {
+    throw ConfigError::file_problem(file_, "YAML aliases (*name) are not supported; write the value out",
+                                    mark.line);
+  }
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+ private:
+  std::string file_;
+};
+
+void check_structure(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  StructureCheck check(name);
+  int documents = 0;
+  while (parser.HandleNextDocument(check))
+    if (++documents == 2)
+      throw ConfigError::file_problem(name, "more than one YAML document ('---'); expected one map of keys");
+}
+
+/// Every map key is a plain scalar, once per map: `? [a]: 1` or a repeated key is an error
+/// here, where the line is known (yaml-cpp keeps the first of repeated keys and drops the rest
+/// silently; a non-scalar key cannot be named in a message).
+void check_keys(const YAML::Node& n, const std::string& file, const std::string& path) {
+  if (n.IsMap()) {
+    std::map<std::string, int> seen;
+    for (const auto& kv : n) {
+      if (!kv.first.IsScalar()) {
+        YAML::Emitter e;
+        e << YAML::Flow << kv.first;
+        throw ConfigError(file, path.empty() ? "(key)" : path + ".(key)", e.c_str(),
+                          "a plain key name (a map key cannot be a list or a map)", kv.first.Mark().line);
+      }
+      const std::string& key = kv.first.Scalar();
+      const std::string p = path.empty() ? key : path + "." + key;
+      const auto [it, fresh] = seen.emplace(key, kv.first.Mark().line);
+      if (!fresh)
+        throw ConfigError(file, p, "(repeated key)",
+                          fmt::format("each key once per map (first given on line {})", it->second + 1),
+                          kv.first.Mark().line);
+      check_keys(kv.second, file, p);
+    }
+  } else if (n.IsSequence()) {
+    for (std::size_t i = 0; i < n.size(); ++i) check_keys(n[i], file, fmt::format("{}[{}]", path, i));
+  }
+}
+
+}  // namespace
+
 ConfigNode ConfigNode::parse_string(const std::string& text, const std::string& name) {
   auto shared = std::make_shared<Shared>();
   shared->file = name;
   try {
+    check_structure(text, name);
     shared->root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError::file_problem(name, "invalid YAML: " + e.msg, e.mark.line);
   }
+  check_keys(shared->root, name, "");
   if (shared->root.IsNull()) shared->root = YAML::Node(YAML::NodeType::Map);
   if (!shared->root.IsMap())
     throw ConfigError::file_problem(name, "the document must be a map of keys");

@@ -175,14 +175,39 @@ JointVec RobotDescription::acceleration_limits() const {
   return collect(*this, &JointLimits::acceleration);
 }
 
+namespace {
+bool finite_pose(const Pose& X) {
+  return X.position.allFinite() && X.orientation.coeffs().allFinite() &&
+         std::abs(X.orientation.norm() - 1.0) < 1e-6;
+}
+}  // namespace
+
 void validate_robot(const RobotDescription& r) {
   const std::string& f = r.source_file.empty() ? r.name : r.source_file;
   if (r.joints.empty() || r.dof() > kMaxJoints)
     throw ConfigError(f, "joints", std::to_string(r.joints.size()),
                       fmt::format("1 to {} joints", kMaxJoints));
+  // Frames: a YAML file cannot give a non-finite number, but a URDF (or code) can.
+  for (const auto& [key, X] : {std::pair<const char*, const Pose&>{"flange", r.flange},
+                               {"ft_sensor.origin", r.ft_sensor},
+                               {"tool_mount", r.tool_mount}})
+    if (!finite_pose(X)) throw ConfigError(f, key, "non-finite", "a finite pose");
+  if (!(std::isfinite(r.ft_sensor_mass) && r.ft_sensor_mass >= 0))
+    throw ConfigError(f, "ft_sensor.mass", fmt::format("{}", r.ft_sensor_mass), "a finite mass >= 0 kg");
   for (std::size_t i = 0; i < r.joints.size(); ++i) {
     const auto& j = r.joints[i];
     const std::string key = fmt::format("joints[{}]", i);
+    if (!finite_pose(j.origin))
+      throw ConfigError(f, key + ".origin", "non-finite", "a finite pose");
+    if (!j.link.com.allFinite() || (j.capsule && !(j.capsule->a.allFinite() && j.capsule->b.allFinite())))
+      throw ConfigError(f, key + ".link", "non-finite centre of mass or capsule", "finite values");
+    if (!(std::isfinite(j.limits.lower) && std::isfinite(j.limits.upper) &&
+          std::isfinite(j.limits.velocity) && std::isfinite(j.limits.acceleration) &&
+          std::isfinite(j.limits.effort)))
+      throw ConfigError(f, key + ".limits", "non-finite", "finite limits");
+    if (!(std::isfinite(j.damping) && j.damping >= 0 && std::isfinite(j.armature) && j.armature >= 0))
+      throw ConfigError(f, key, fmt::format("damping {}, armature {}", j.damping, j.armature),
+                        "finite damping and armature >= 0");
     if (std::abs(j.axis.norm() - 1.0) > 1e-6)
       throw ConfigError(f, key + ".axis", fmt::format("{}", j.axis.norm()), "a unit vector");
     if (!(j.limits.lower < j.limits.upper))
@@ -194,7 +219,7 @@ void validate_robot(const RobotDescription& r) {
     if (!(j.link.mass > 0) || !is_physical_inertia(j.link.inertia))
       throw ConfigError(f, key + ".link", fmt::format("mass {}", j.link.mass),
                         "positive mass and a physical inertia");
-    if (j.capsule && !(j.capsule->radius >= 0))
+    if (j.capsule && !(j.capsule->radius >= 0 && std::isfinite(j.capsule->radius)))
       throw ConfigError(f, key + ".link.capsule.radius", fmt::format("{}", j.capsule->radius),
                         ">= 0");
   }

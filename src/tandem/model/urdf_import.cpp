@@ -143,7 +143,13 @@ RobotDescription convert(const urdf::ModelInterfaceSharedPtr& model, const std::
 
 RobotDescription import_urdf_string(const std::string& xml, const std::string& name,
                                     const UrdfImportOptions& o) {
-  return convert(urdf::parseURDF(xml), name, o);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(xml);
+  } catch (const std::exception& e) {  // urdfdom reports most problems by a null model, some by throwing
+    throw ConfigError::file_problem(name, std::string("not a valid URDF document: ") + e.what());
+  }
+  return convert(model, name, o);
 }
 
 RobotDescription import_urdf(const std::filesystem::path& path, const UrdfImportOptions& o) {

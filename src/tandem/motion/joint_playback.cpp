@@ -84,12 +84,17 @@ JointPlayback::JointPlayback(const TaughtPath& path, const model::RobotDescripti
       }
     }
     for (int i = 0; i < dof_; ++i) {
+      // The path is input (taught, or loaded from a file): a knot beyond a limit is bad input,
+      // reported against the file and line it came from when there is one.
       if (q[i] < lower_[i] || q[i] > upper_[i])
-        throw std::invalid_argument(fmt::format(
-            "JointPlayback: knot at taught time {:.6g} s: joint {} ({}) = {:.6g} rad is outside "
-            "its position limits [{:.6g}, {:.6g}]",
-            s[j].t, i + 1, robot.joints[static_cast<std::size_t>(i)].name, q[i], lower_[i],
-            upper_[i]));
+        throw ConfigError(
+            path.source().empty() ? std::string(kOrigin) : path.source(),
+            fmt::format("q{} ({}) at t = {:.6g} s", i + 1,
+                        robot.joints[static_cast<std::size_t>(i)].name, s[j].t),
+            fmt::format("{:.6g} rad", q[i]),
+            fmt::format("a position within the joint's limits [{:.6g}, {:.6g}] rad ({})",
+                        lower_[i], upper_[i], robot.name),
+            path.source_line(j));
     }
     knot_q_.push_back(q);
     knot_tau_.push_back(s[j].t);

@@ -53,7 +53,8 @@ class JointPlayback {
   /// Builds the knots, the clamped C2 cubic spline and its timing (see the file comment).
   /// Allocates. Throws ConfigError for an empty path, a path whose dof differs from the
   /// robot's, non-positive velocity/acceleration limits or params outside their ranges;
-  /// std::invalid_argument if a knot lies outside the joint position limits.
+  /// ConfigError naming the file and line of the sample (TaughtPath::source()) if a knot lies
+  /// outside the joint position limits.
   JointPlayback(const TaughtPath& path, const model::RobotDescription& robot,
                 const PlaybackParams& p);
 

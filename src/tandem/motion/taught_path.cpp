@@ -181,7 +181,9 @@ TaughtPath TaughtPath::load(const std::filesystem::path& file) {
                         "a unit quaternion", line_no);
     if (path.append(s) != Status::ok)
       throw ConfigError(name, fmt::format("line {}", line_no + 1), text, "a valid sample", line_no);
+    path.lines_.push_back(line_no);
   }
+  path.source_ = name;
   return path;
 }
 

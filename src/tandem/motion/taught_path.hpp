@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "tandem/core/status.hpp"
@@ -48,7 +49,16 @@ class TaughtPath {
   /// Joints per sample (0 until fixed, for a default-constructed path).
   int dof() const noexcept { return dof_; }
   /// Drops the samples; keeps the capacity and the joint count.
-  void clear() noexcept { samples_.clear(); }
+  void clear() noexcept {
+    samples_.clear();
+    lines_.clear();
+  }
+  /// The file a loaded path came from ("" for a recorded one), for messages.
+  const std::string& source() const noexcept { return source_; }
+  /// 0-based line of sample i in source() (-1 for a recorded path), for messages.
+  int source_line(std::size_t i) const noexcept {
+    return i < lines_.size() ? lines_[i] : -1;
+  }
 
   /// Writes CSV: a header line `t,x,y,z,qw,qx,qy,qz,q1,...,qn,tool_on` and one row per sample,
   /// every number with %.17g so that load(save(p)) == p bit for bit; tool_on is 0 or 1.
@@ -63,6 +73,8 @@ class TaughtPath {
  private:
   int dof_ = 0;
   std::vector<PathSample> samples_;
+  std::string source_;      // set by load()
+  std::vector<int> lines_;  // set by load(): the file line of each sample
 };
 
 }  // namespace tandem::motion

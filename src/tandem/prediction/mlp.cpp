@@ -16,8 +16,9 @@ Mlp::Mlp(const std::vector<int>& sizes, std::uint64_t seed) {
     throw ConfigError("Mlp", "sizes", std::to_string(sizes.size()) + " entries",
                       "inputs, hidden sizes..., outputs (at least 2 entries)");
   for (int s : sizes)
-    if (s < 1 || s > 100000)
-      throw ConfigError("Mlp", "sizes", std::to_string(s), "layer sizes in [1, 100000]");
+    if (s < 1 || s > kMaxLayerWidth)
+      throw ConfigError("Mlp", "sizes", std::to_string(s),
+                        fmt::format("layer sizes in [1, {}]", kMaxLayerWidth));
   std::mt19937_64 rng(seed);
   for (std::size_t l = 0; l + 1 < sizes.size(); ++l) {
     const int in = sizes[l], out = sizes[l + 1];
@@ -208,8 +209,9 @@ namespace {
 /// Whitespace-separated tokens with their line numbers.
 class Tokens {
  public:
+  // Lines are 0-based, as ConfigError expects.
   Tokens(const std::string& text, std::string name) : name_(std::move(name)) {
-    int line = 1;
+    int line = 0;
     std::size_t i = 0;
     while (i < text.size()) {
       if (text[i] == '\n') ++line;
@@ -224,7 +226,9 @@ class Tokens {
     }
   }
   bool done() const { return pos_ >= tok_.size(); }
-  int line() const { return done() ? (tok_.empty() ? 1 : tok_.back().line) : tok_[pos_].line; }
+  /// Tokens not read yet.
+  std::size_t remaining() const { return tok_.size() - pos_; }
+  int line() const { return done() ? (tok_.empty() ? 0 : tok_.back().line) : tok_[pos_].line; }
   std::string word(const char* what) {
     if (done()) fail(what, "end of file", "more data");
     return tok_[pos_++].text;
@@ -271,15 +275,25 @@ Mlp parse_mlp(Tokens& tk) {
   const long version = tk.integer("version", 1, 1000);
   if (version != 1) tk.fail("version", std::to_string(version), "1");
   tk.expect("layers");
-  const long n = tk.integer("layers", 1, 64);
+  const long n = tk.integer("layers", 1, kMaxLayers);
   std::vector<DenseLayer> layers;
   for (long l = 0; l < n; ++l) {
+    const int dense_line = tk.line();
     tk.expect("dense");
-    const long rows = tk.integer("dense outputs", 1, 100000);
-    const long cols = tk.integer("dense inputs", 1, 100000);
+    const long rows = tk.integer("dense outputs", 1, kMaxLayerWidth);
+    const long cols = tk.integer("dense inputs", 1, kMaxLayerWidth);
     if (!layers.empty() && cols != layers.back().weights.rows())
       tk.fail("dense inputs", std::to_string(cols),
               fmt::format("{} (outputs of the previous layer)", layers.back().weights.rows()));
+    // A size is only believed if the text holds that many numbers: a corrupt or hostile size
+    // must not allocate (a 4096 x 4096 layer is 128 MiB).
+    const auto numbers = static_cast<std::size_t>(rows * cols + rows);
+    if (numbers > tk.remaining())
+      throw ConfigError(tk.name(), "dense", fmt::format("{} x {}", rows, cols),
+                        fmt::format("a layer whose {} weights and biases follow in the file (it "
+                                    "holds {} more words)",
+                                    numbers, tk.remaining()),
+                        dense_line);
     DenseLayer L{MatX(rows, cols), VecX(rows)};
     for (long i = 0; i < rows; ++i)
       for (long j = 0; j < cols; ++j) L.weights(i, j) = tk.number("weight");

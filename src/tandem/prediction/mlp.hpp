@@ -18,6 +18,13 @@ struct DenseLayer {
   VecX bias;
 };
 
+/// Widest layer (inputs, hidden or outputs) a network may have: the `--hidden` limit of
+/// train-predictor, far above what the S-ANN uses (9 → 64 → 30). Files declaring wider layers
+/// are rejected before anything is allocated.
+inline constexpr int kMaxLayerWidth = 4096;
+/// Most layers a network may have.
+inline constexpr int kMaxLayers = 64;
+
 /// ReLU MLP. forward() and features() are allocation-free after construction.
 class Mlp {
  public:
@@ -92,7 +99,8 @@ TrainResult train_mlp(Mlp& net, const MatX& inputs, const MatX& targets, const T
 /// Numbers are written with 17 significant digits (exact round trip).
 std::string mlp_to_text(const Mlp& net);
 /// Parses mlp_to_text() output; `name` stands for the file in messages. Validates the header,
-/// the sizes, the counts and that every number is finite; throws ConfigError otherwise.
+/// the sizes (at most kMaxLayerWidth, and no more numbers than the text holds, checked before a
+/// layer is allocated), the counts and that every number is finite; throws ConfigError otherwise.
 Mlp mlp_from_text(const std::string& text, const std::string& name);
 
 }  // namespace tandem::prediction

@@ -1,5 +1,6 @@
 #include "tandem/prediction/sann.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -17,7 +18,8 @@ std::string sann_to_text(const SannModel& m) {
 }
 
 SannModel sann_from_text(const std::string& text, const std::string& name) {
-  // Header: 5 "key value" lines; the rest is the MLP. Line numbers stay those of the file.
+  // Header: 5 "key value" lines; the rest is the MLP. Line numbers stay those of the file;
+  // `ln` counts the lines read, so the current line is ln - 1 in ConfigError's 0-based terms.
   std::istringstream in(text);
   std::string line;
   int ln = 0;
@@ -30,27 +32,29 @@ SannModel sann_from_text(const std::string& text, const std::string& name) {
         ls >> v;
         std::string extra;
         if (k != key || (ls >> extra))
-          throw ConfigError(name, key, line, fmt::format("a line '{} <value>'", key), ln);
+          throw ConfigError(name, key, line, fmt::format("a line '{} <value>'", key), ln - 1);
         return v;
       }
     }
-    throw ConfigError(name, key, "end of file", fmt::format("a line '{} <value>'", key), ln);
+    throw ConfigError(name, key, "end of file", fmt::format("a line '{} <value>'", key),
+                      std::max(ln - 1, 0));
   };
   auto number = [&](const char* key, double lo, double hi) {
     const std::string v = next(key);
     double x = 0.0;
     const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
     if (ec != std::errc() || p != v.data() + v.size() || !std::isfinite(x) || x < lo || x > hi)
-      throw ConfigError(name, key, v, fmt::format("a number in [{}, {}]", lo, hi), ln);
+      throw ConfigError(name, key, v, fmt::format("a number in [{}, {}]", lo, hi), ln - 1);
     return x;
   };
   SannModel m;
   const std::string magic = next("tandem-sann");
   if (magic != "1")
-    throw ConfigError(name, "tandem-sann", magic, "version 1 (a file written by tandem)", ln);
+    throw ConfigError(name, "tandem-sann", magic, "version 1 (a file written by tandem)", ln - 1);
   auto integral = [&](const char* key, double lo, double hi) {
     const double x = number(key, lo, hi);
-    if (x != std::floor(x)) throw ConfigError(name, key, fmt::format("{}", x), "an integer", ln);
+    if (x != std::floor(x))
+      throw ConfigError(name, key, fmt::format("{}", x), "an integer", ln - 1);
     return static_cast<int>(x);
   };
   m.past_points = integral("past_points", 1, 100);

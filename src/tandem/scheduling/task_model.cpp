@@ -127,10 +127,10 @@ void validate_task_model(const TaskModel& m) {
       if (!t.options[w]) continue;
       any = true;
       const double d = t.options[w]->duration;
-      if (!(std::isfinite(d) && d > 0.0))
+      if (!(d > 0.0 && d <= kMaxTaskSeconds))
         throw ConfigError(f, key + ".by." + m.workers[w].name + ".duration", fmt::format("{}", d),
-                          fmt::format("a finite duration > 0 s (task '{}' on worker '{}')", t.name,
-                                      m.workers[w].name));
+                          fmt::format("a duration > 0 s, at most {:g} s (task '{}' on worker '{}')",
+                                      kMaxTaskSeconds, t.name, m.workers[w].name));
       const CostFactors& c = t.options[w]->factors;
       for (double v : {c.job_quality, c.agent_capability, c.economic_cost, c.production_quality})
         if (!(v >= 0.0 && v <= 1.0))
@@ -224,21 +224,22 @@ TaskModel read_task_model(const ConfigNode& root) {
       TaskOption opt;
       const std::string what = fmt::format("task '{}' on worker '{}'", t.name, wn);
       // Any unreadable or non-finite duration gets the message naming task and worker.
+      const std::string allowed = fmt::format("a duration > 0 s, at most {:g} s ({})", kMaxTaskSeconds, what);
       auto read_duration = [&](const ConfigNode& node, std::string_view key) {
         try {
           return key.empty() ? node.as_number() : node.number(key);
         } catch (const ConfigError&) {
-          node.fail(key, node.value_text(key), "a finite duration > 0 s (" + what + ")");
+          node.fail(key, node.value_text(key), allowed);
         }
       };
       if (o.is_scalar()) {
         opt.duration = read_duration(o, {});
-        if (!(std::isfinite(opt.duration) && opt.duration > 0.0))
-          by->fail(wn, o.value_text(), "a finite duration > 0 s (" + what + ")");
+        if (!(opt.duration > 0.0 && opt.duration <= kMaxTaskSeconds))
+          by->fail(wn, o.value_text(), allowed);
       } else {
         opt.duration = read_duration(o, "duration");
-        if (!(std::isfinite(opt.duration) && opt.duration > 0.0))
-          o.fail("duration", o.value_text("duration"), "a finite duration > 0 s (" + what + ")");
+        if (!(opt.duration > 0.0 && opt.duration <= kMaxTaskSeconds))
+          o.fail("duration", o.value_text("duration"), allowed);
         opt.factors.job_quality = factor(o, "job_quality");
         opt.factors.agent_capability = factor(o, "agent_capability");
         opt.factors.economic_cost = factor(o, "economic_cost");

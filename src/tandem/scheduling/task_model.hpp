@@ -30,6 +30,11 @@ struct Worker {
   WorkerKind kind = WorkerKind::human;
 };
 
+/// Longest task duration and largest cost weight a model may give, s. The layer-1 MILP's
+/// big-M is the sum of the durations; beyond this its numbers lose the precision the solver's
+/// tolerances need (a 1e300 s task made the model infeasible: "no schedule found").
+inline constexpr double kMaxTaskSeconds = 1e6;
+
 /// Weights of the cost factors, s per unit penalty.
 struct CostWeights {
   double job_quality = 10.0;
@@ -38,10 +43,10 @@ struct CostWeights {
   double production_quality = 10.0;
   template <class V>
   void visit(V& v) {
-    v("job_quality", job_quality, Range::non_negative(), "s");
-    v("agent_capability", agent_capability, Range::non_negative(), "s");
-    v("economic_cost", economic_cost, Range::non_negative(), "s");
-    v("production_quality", production_quality, Range::non_negative(), "s");
+    v("job_quality", job_quality, Range::closed(0.0, kMaxTaskSeconds), "s");
+    v("agent_capability", agent_capability, Range::closed(0.0, kMaxTaskSeconds), "s");
+    v("economic_cost", economic_cost, Range::closed(0.0, kMaxTaskSeconds), "s");
+    v("production_quality", production_quality, Range::closed(0.0, kMaxTaskSeconds), "s");
   }
 };
 
@@ -55,7 +60,7 @@ struct CostFactors {
 
 /// One worker's way of doing one task.
 struct TaskOption {
-  double duration = 0.0;  ///< nominal duration t_iw, s (> 0)
+  double duration = 0.0;  ///< nominal duration t_iw, s, in (0, kMaxTaskSeconds]
   CostFactors factors;
 };
 

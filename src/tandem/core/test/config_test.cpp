@@ -148,5 +148,55 @@ TEST(Config, ListWhereAMapBelongsIsAnError) {
   EXPECT_THROW(origin.vec3("xyz", Vec3::Zero()), ConfigError);
 }
 
+std::string parse_error(const std::string& text) {
+  try {
+    ConfigNode::parse_string(text, "s.yaml").check_no_unknown_keys();
+  } catch (const ConfigError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    return std::string("not a ConfigError: ") + e.what();
+  }
+  return "(accepted)";
+}
+
+// yaml-cpp's own "bad conversion" (no file name) escaped from the key walk before.
+TEST(Config, NonScalarKeysAreRejectedWithFileAndLine) {
+  const std::string e = parse_error("a: 1\n? [a]\n: 1\n");
+  EXPECT_NE(e.find("s.yaml:2:"), std::string::npos) << e;
+  EXPECT_NE(e.find("plain key name"), std::string::npos) << e;
+  EXPECT_NE(parse_error("m:\n  ? {b: 2}\n  : 3\n").find("s.yaml:2:"), std::string::npos);
+  EXPECT_NE(parse_error("~: 1\n").find("plain key name"), std::string::npos);
+}
+
+// yaml-cpp keeps the first of two equal keys and silently ignores the second.
+TEST(Config, RepeatedKeysAreRejectedNamingBothLines) {
+  const std::string e = parse_error("a: 1\nb:\n  c: 1\n  c: 2\n");
+  EXPECT_NE(e.find("s.yaml:4:"), std::string::npos) << e;
+  EXPECT_NE(e.find("'b.c'"), std::string::npos) << e;
+  EXPECT_NE(e.find("first given on line 3"), std::string::npos) << e;
+  EXPECT_EQ(parse_error("a: {c: 1}\nb: {c: 1}\n").find("repeated"), std::string::npos);  // other maps
+}
+
+// An alias shares a node between keys; `&a [*a]` is a cyclic tree that a walk never leaves.
+TEST(Config, AliasesAndSecondDocumentsAreRejected) {
+  EXPECT_NE(parse_error("a: &x [1]\nb: *x\n").find("s.yaml:2: YAML aliases"), std::string::npos);
+  EXPECT_NE(parse_error("a: &x [*x]\n").find("aliases"), std::string::npos);
+  EXPECT_NE(parse_error("a: 1\n---\nb: 2\n").find("more than one YAML document"), std::string::npos);
+  EXPECT_EQ(parse_error("---\na: &x 1\n"), "(accepted)");  // one document; an unused anchor is harmless
+}
+
+// A quoted value is one printable line of bounded length, whatever bytes the file holds.
+TEST(Config, MessagesAreOneLineAndBounded) {
+  const std::string value = "x\ny\rz" + std::string(5000, 'v');
+  const ConfigError e("f.yaml", "k", value, "a short value", 0);
+  const std::string m = e.what();
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  EXPECT_EQ(m.find('\r'), std::string::npos) << m;
+  EXPECT_NE(m.find("x\\ny\\rz"), std::string::npos) << m;
+  EXPECT_LT(m.size(), 400u) << m;
+  EXPECT_NE(m.find("expected a short value"), std::string::npos) << m;  // what is allowed survives
+  EXPECT_EQ(e.value(), value);  // the raw value stays available to code
+}
+
 }  // namespace
 }  // namespace tandem

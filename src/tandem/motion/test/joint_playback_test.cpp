@@ -6,6 +6,8 @@
 #include <limits>
 #include <random>
 
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include "tandem/core/malloc_guard.hpp"
@@ -440,8 +442,24 @@ TEST(JointPlayback, RejectsBadInputs) {
   try {
     JointPlayback pb(out, robot, PlaybackParams{});
     FAIL() << "no exception";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("joint 3"), std::string::npos) << e.what();
+  } catch (const ConfigError& e) {  // bad input, like any other (was std::invalid_argument)
+    EXPECT_NE(std::string(e.what()).find("q3"), std::string::npos) << e.what();
+  }
+  // The same path from a file: the message names the file and the line of the sample.
+  const auto file = std::filesystem::temp_directory_path() / "tandem_playback_beyond_limit.csv";
+  out.save(file);
+  const TaughtPath loaded = TaughtPath::load(file);
+  std::filesystem::remove(file);
+  try {
+    JointPlayback pb(loaded, robot, PlaybackParams{});
+    FAIL() << "no exception";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file.string() + ":"), std::string::npos) << m;
+    EXPECT_NE(m.find("within the joint's limits"), std::string::npos) << m;
+    // The first knot beyond the limit is a sample after k = 50, i.e. on a line > 52.
+    const std::size_t at = m.find(file.string() + ":") + file.string().size() + 1;
+    EXPECT_GT(std::stoi(m.substr(at)), 52) << m;
   }
 }
 

@@ -103,5 +103,41 @@ TEST(Mlp, LoaderNamesWhatIsWrong) {
   EXPECT_THROW(Mlp(std::vector<int>{3, 0, 1}, 1), ConfigError);
 }
 
+// A size is believed only up to kMaxLayerWidth and only if the file holds the numbers it
+// announces; both are checked before the layer is allocated (a 100000 x 100000 layer is 80 GB:
+// before the check it ended in std::bad_alloc, under ASan in an abort).
+TEST(Mlp, LyingSizesAreRejectedBeforeAnythingIsAllocated) {
+  auto message = [](const std::string& text) -> std::string {
+    try {
+      mlp_from_text(text, "lie.txt");
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "(accepted)";
+  };
+  const std::string huge = message("tandem-mlp 1\nlayers 1\ndense 100000 100000\n1 2 3\nend\n");
+  EXPECT_NE(huge.find("lie.txt:3:"), std::string::npos) << huge;
+  EXPECT_NE(huge.find("[1, 4096]"), std::string::npos) << huge;
+  // Within the cap, but the file is far shorter than 4096 * 4096 + 4096 numbers.
+  const std::string short_file = message("tandem-mlp 1\nlayers 1\ndense 4096 4096\n1 2 3\nend\n");
+  EXPECT_NE(short_file.find("lie.txt:3:"), std::string::npos) << short_file;
+  EXPECT_NE(short_file.find("16781312 weights and biases"), std::string::npos) << short_file;
+  EXPECT_NE(short_file.find("holds 4 more"), std::string::npos) << short_file;
+  // The exact count passes that check (and the numbers are read).
+  const Mlp ok = mlp_from_text("tandem-mlp 1\nlayers 1\ndense 1 2\n0.5 -1\n0.25\nend\n", "ok.txt");
+  EXPECT_EQ(ok.sizes(), (std::vector<int>{2, 1}));
+  EXPECT_THROW(Mlp(std::vector<int>{3, kMaxLayerWidth + 1, 1}, 1), ConfigError);
+}
+
+// Messages name the line the problem is on, counted from 1 like an editor does.
+TEST(Mlp, LoaderNamesTheLineOfTheProblem) {
+  try {
+    mlp_from_text("tandem-mlp 1\nlayers 1\ndense 1 2\n0.5 nan\n0.25\nend\n", "l.txt");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("l.txt:4:"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace tandem::prediction

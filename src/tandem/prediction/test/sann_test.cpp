@@ -54,6 +54,28 @@ TEST(Sann, TextRoundTripAndValidation) {
   }
 }
 
+TEST(Sann, HeaderAndNetworkErrorsNameTheirLine) {
+  SannModel m;
+  m.mlp = Mlp({9, 4, 30}, 1);
+  std::string t = sann_to_text(m);
+  t.replace(t.find("past_points 3"), 13, "past_points 300");
+  try {
+    sann_from_text(t, "m.sann");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.sann:2:"), std::string::npos) << e.what();
+  }
+  // The network starts on line 6 ("tandem-mlp 1"); its "dense" line is line 8.
+  t = sann_to_text(m);
+  t.replace(t.find("dense 4 9"), 9, "dense 100000 9");
+  try {
+    sann_from_text(t, "m.sann");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("m.sann:8:"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Sann, RlsPaaWithoutForgettingIsTheRegularisedLeastSquaresSolution) {
   // Independent truth: with λ1 = λ2 = 1 RLS minimises Σ‖χ − Wᵀφ‖² + ‖W − W0‖²/f0 exactly.
   SannModel m;
