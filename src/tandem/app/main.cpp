@@ -89,7 +89,13 @@ int run_demo(const CommonRunFlags& f) {
 
 int identify_tool(const std::string& log, bool json) {
   const auto samples = interaction::read_identification_log(log);
-  const interaction::ToolFit fit = interaction::identify_tool(samples);
+  const interaction::ToolFit fit = [&] {
+    try {
+      return interaction::identify_tool(samples);
+    } catch (const ConfigError& e) {  // e.g. too few samples: a problem of the log, so name it
+      throw ConfigError(log, e.key(), e.value(), e.allowed());
+    }
+  }();
   const auto metrics = app::fit_metrics(fit);
   const bool ok = fit.physical && fit.rank == 16;
   if (json) {

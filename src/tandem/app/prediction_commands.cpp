@@ -185,11 +185,17 @@ ReachingDataset load_reaching_data(const fs::path& dir) {
   const std::string mf = meta_file.string();
   std::ifstream mi(meta_file);
   if (!mi) throw ConfigError::file_problem(mf, "cannot open file (not a dataset folder?)");
+  std::stringstream text;
+  text << mi.rdbuf();
+  const std::string meta_text = text.str();
   nlohmann::json meta;
   try {
-    mi >> meta;
-  } catch (const nlohmann::json::exception& e) {
-    throw ConfigError::file_problem(mf, std::string("not valid JSON: ") + e.what());
+    meta = nlohmann::json::parse(meta_text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte is 1-based; the line is what the file:line prefix needs.
+    const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, meta_text.size());
+    const int line = static_cast<int>(std::count(meta_text.begin(), meta_text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+    throw ConfigError::file_problem(mf, std::string("not valid JSON: ") + e.what(), line);
   }
   // Typed look-ups only: json::value() throws its own type_error for a key of another type.
   if (!meta.is_object()) throw ConfigError(mf, "(document)", meta.dump(), "a JSON object");

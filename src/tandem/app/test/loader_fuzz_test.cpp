@@ -10,7 +10,6 @@
 // sequence. Each test prints one line of figures: inputs, accepted, rejected, rejections that
 // name a line, the slowest input. An input that fails is kept in the build folder
 // (fuzz-failures/<loader>-<index>.*) with its index, so it can be replayed.
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -26,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include <console_bridge/console.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -272,28 +272,20 @@ std::string urdf_of(const model::RobotDescription& r) {
   return u;
 }
 
-/// stderr off for a scope: urdfdom reports every parse problem on the console as well as in
-/// its result; 100 000 inputs would flood the test log.
-class QuietStderr {
+/// urdfdom's console output off for a scope: it reports every parse problem on stderr as well
+/// as in its result, and 100 000 inputs would flood the test log. Only urdfdom's channel is
+/// silenced (not stderr), so a sanitizer report still shows.
+class QuietUrdfdom {
  public:
-  QuietStderr() : saved_(dup(2)) {
-    const int null = open("/dev/null", O_WRONLY);
-    if (null >= 0) {
-      dup2(null, 2);
-      close(null);
-    }
+  QuietUrdfdom() : saved_(console_bridge::getLogLevel()) {
+    console_bridge::setLogLevel(console_bridge::CONSOLE_BRIDGE_LOG_NONE);
   }
-  ~QuietStderr() {
-    if (saved_ >= 0) {
-      dup2(saved_, 2);
-      close(saved_);
-    }
-  }
-  QuietStderr(const QuietStderr&) = delete;
-  QuietStderr& operator=(const QuietStderr&) = delete;
+  ~QuietUrdfdom() { console_bridge::setLogLevel(saved_); }
+  QuietUrdfdom(const QuietUrdfdom&) = delete;
+  QuietUrdfdom& operator=(const QuietUrdfdom&) = delete;
 
  private:
-  int saved_;
+  console_bridge::LogLevel saved_;
 };
 
 /// A written seed folder (the project's writers), shared by the tests of one process.
@@ -420,7 +412,7 @@ TEST(LoaderFuzz, UrdfImport) {
     s.seeds.push_back({std::string(robot) + ".urdf",
                        urdf_of(model::load_robot(model::find_robot_file(robot)))});
   s.load = [](const fs::path&, const fs::path& f) { (void)model::load_robot(f); };
-  const QuietStderr quiet;
+  const QuietUrdfdom quiet;
   expect_clean(run_fuzz(s));
 }
 

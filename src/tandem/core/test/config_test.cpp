@@ -182,7 +182,8 @@ TEST(Config, AliasesAndSecondDocumentsAreRejected) {
   EXPECT_NE(parse_error("a: &x [1]\nb: *x\n").find("s.yaml:2: YAML aliases"), std::string::npos);
   EXPECT_NE(parse_error("a: &x [*x]\n").find("aliases"), std::string::npos);
   EXPECT_NE(parse_error("a: 1\n---\nb: 2\n").find("more than one YAML document"), std::string::npos);
-  EXPECT_EQ(parse_error("---\na: &x 1\n"), "(accepted)");  // one document; an unused anchor is harmless
+  // One document; an anchor nobody refers to is harmless.
+  EXPECT_EQ(ConfigNode::parse_string("---\na: &x 1\n", "s.yaml").number("a"), 1.0);
 }
 
 // A quoted value is one printable line of bounded length, whatever bytes the file holds.
