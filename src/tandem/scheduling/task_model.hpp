@@ -32,7 +32,7 @@ struct Worker {
 
 /// Longest task duration and largest cost weight a model may give, s. The layer-1 MILP's
 /// big-M is the sum of the durations; beyond this its numbers lose the precision the solver's
-/// tolerances need (a 1e300 s task made the model infeasible: "no schedule found").
+/// tolerances need (elevator panel with one task at 1e17 s: CBC found no plan).
 inline constexpr double kMaxTaskSeconds = 1e6;
 
 /// Weights of the cost factors, s per unit penalty.

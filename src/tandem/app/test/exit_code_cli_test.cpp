@@ -91,13 +91,32 @@ TEST_F(ExitCodes, DatasetJsonOfTheWrongTypeIsBadInput) {
   expect_bad_input("eval-prediction data --settings 20+0", {"dataset.json", "'seed'", "non-negative integer"});
 }
 
-// Durations the MILP cannot hold (its big-M is the sum of all durations): the plan came back
-// infeasible and `schedule` printed "no schedule found" with exit 1.
+// Durations the MILP cannot hold (its big-M is the sum of all durations): with place_faceplate
+// at 1e17 s the shipped elevator panel came back infeasible from CBC, and `schedule` printed
+// "no schedule found" and exited 1 (checked by solving that model directly).
 TEST_F(ExitCodes, TaskDurationsBeyondTheSolversRangeAreBadInput) {
-  write("slow.yaml",
-        "name: slow\nworkers:\n  - {name: op, kind: human}\n  - {name: rob, kind: robot}\ntasks:\n"
-        "  - {name: a, by: {op: 1e300}}\n  - {name: b, after: [a], by: {rob: 2}}\n");
-  expect_bad_input("schedule slow.yaml", {"slow.yaml:6:", "tasks[0]", "at most 1e+06 s"});
+  std::string m = shipped("scenarios/tasks/elevator-panel.yaml");
+  for (const char* from : {"operator: {duration: 10, job_quality: 0.2", "robot: {duration: 12, production_quality"}) {
+    std::string to = from;
+    to.replace(to.find("duration: ") + 10, 2, "1e17");
+    ASSERT_NE(m.find(from), std::string::npos) << from;
+    m.replace(m.find(from), std::string(from).size(), to);
+  }
+  write("slow.yaml", m);
+  expect_bad_input("schedule slow.yaml",
+                   {"slow.yaml:37:", "tasks[1].by.operator.duration", "at most 1e+06 s"});
+}
+
+// The fits' own checks know an index or a count, not the file: a psi <= 0 was reported as
+// "psi log: key 'psi[3]'" and a log without samples as "identify_tool: key 'samples'".
+TEST_F(ExitCodes, LogProblemsNameTheLogFileAndLine) {
+  write("psi.csv", "t,psi\n0,0.01\n0.001,0.02\n0.002,-0.5\n0.003,0.01\n");
+  expect_bad_input("tune-threshold psi.csv", {"psi.csv:4:", "'psi'", "> 0"});
+  write("empty.csv", "t,psi\n0,0\n0.001,0\n");  // leading zeros are dropped: nothing is left
+  expect_bad_input("tune-threshold empty.csv", {"empty.csv:", "at least one psi sample"});
+  expect_bad_input("tune-threshold psi.csv --period 0", {"--period", "> 0 s"});
+  write("id.csv", "t,fx,fy,fz,tx,ty,tz,ax,ay,az,alphax,alphay,alphaz,wx,wy,wz,gx,gy,gz\n");
+  expect_bad_input("identify-tool id.csv", {"id.csv", "at least 3 samples"});
 }
 
 }  // namespace tandem::exit_code_test

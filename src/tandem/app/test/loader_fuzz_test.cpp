@@ -179,6 +179,11 @@ FuzzFigures run_fuzz(const LoaderSpec& spec) {
     }
     write_text(file, s.text);  // the next input starts from the seeds again
     ++f.inputs;
+    if (f.inputs % 10000 == 0 && f.inputs < n) {  // long runs: figures so far, if cut short
+      std::printf("[fuzz] %-28s %ld inputs so far: accepted %ld rejected %ld failures %ld slowest %.4f s\n",
+                  spec.name.c_str(), f.inputs, f.accepted, f.rejected, f.failures, f.max_seconds);
+      std::fflush(stdout);
+    }
   }
   fs::remove_all(dir);
   std::printf(

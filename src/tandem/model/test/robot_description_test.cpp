@@ -1,5 +1,7 @@
 #include "tandem/model/robot_description.hpp"
 
+#include <limits>
+
 #include <gtest/gtest.h>
 
 #include "tandem/core/config.hpp"
@@ -102,6 +104,38 @@ TEST(RobotDescription, UnknownRobotNameListsShippedOnes) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("ur5"), std::string::npos) << e.what();
   }
+}
+
+// A YAML file cannot hold a non-finite number (the reader rejects it), but a URDF or code can:
+// validate_robot used to check only limits, masses and inertias, not the frames.
+TEST(RobotDescription, NonFiniteFramesAreRejected) {
+  const RobotDescription good = load_robot(find_robot_file("ur5"));
+  EXPECT_NO_THROW(validate_robot(good));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  auto rejected = [](const RobotDescription& r, const std::string& key) {
+    try {
+      validate_robot(r);
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+      return true;
+    }
+    return false;
+  };
+  RobotDescription r = good;
+  r.joints[2].origin.position.x() = nan;
+  EXPECT_TRUE(rejected(r, "joints[2].origin"));
+  r = good;
+  r.flange.position.z() = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(rejected(r, "flange"));
+  r = good;
+  r.joints[0].link.com.y() = nan;
+  EXPECT_TRUE(rejected(r, "joints[0].link"));
+  r = good;
+  r.joints[1].damping = nan;
+  EXPECT_TRUE(rejected(r, "joints[1]"));
+  r = good;
+  r.joints[3].limits.effort = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(rejected(r, "joints[3].limits"));
 }
 
 }  // namespace
