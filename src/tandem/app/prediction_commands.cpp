@@ -196,6 +196,8 @@ ReachingDataset load_reaching_data(const fs::path& dir) {
     const std::size_t at = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, meta_text.size());
     const int line = static_cast<int>(std::count(meta_text.begin(), meta_text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
     throw ConfigError::file_problem(mf, std::string("not valid JSON: ") + e.what(), line);
+  } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range.406: a number like 1e309
+    throw ConfigError::file_problem(mf, std::string("not valid JSON: ") + e.what());
   }
   // Typed look-ups only: json::value() throws its own type_error for a key of another type.
   if (!meta.is_object()) throw ConfigError(mf, "(document)", meta.dump(), "a JSON object");

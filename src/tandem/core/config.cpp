@@ -133,7 +133,24 @@ struct ConfigNode::Shared {
 ConfigNode::ConfigNode(std::shared_ptr<Shared> shared, YAML::Node node, std::string path)
     : shared_(std::move(shared)), node_(std::move(node)), path_(std::move(path)) {}
 
+namespace {
+/// Largest configuration file read, bytes. yaml-cpp parses about 1 MB/s (4000 flow-map lines,
+/// 400 kB: 0.65 s on a loaded machine here), and the loaders must answer within 1 s; the largest
+/// shipped file is 9 kB.
+constexpr std::size_t kMaxConfigBytes = 256 * 1024;
+
+void check_size(std::size_t bytes, const std::string& name) {
+  if (bytes > kMaxConfigBytes)
+    throw ConfigError::file_problem(
+        name, fmt::format("{} bytes; a configuration file may have at most {} (256 KiB)", bytes,
+                          kMaxConfigBytes));
+}
+}  // namespace
+
 ConfigNode ConfigNode::parse_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec) check_size(static_cast<std::size_t>(bytes), path.string());  // before reading it
   std::ifstream in(path);
   if (!in) throw ConfigError::file_problem(path.string(), "cannot open file");
   std::stringstream ss;
@@ -209,6 +226,7 @@ void check_keys(const YAML::Node& n, const std::string& file, const std::string&
 }  // namespace
 
 ConfigNode ConfigNode::parse_string(const std::string& text, const std::string& name) {
+  check_size(text.size(), name);
   auto shared = std::make_shared<Shared>();
   shared->file = name;
   try {

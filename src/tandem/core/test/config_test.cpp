@@ -186,6 +186,17 @@ TEST(Config, AliasesAndSecondDocumentsAreRejected) {
   EXPECT_EQ(ConfigNode::parse_string("---\na: &x 1\n", "s.yaml").number("a"), 1.0);
 }
 
+// yaml-cpp needs about 1 s per MB: a file of 400 kB (4000 repeated lines, found by the fuzz
+// test) took 0.65-1.35 s; the size is checked before parsing.
+TEST(Config, OversizedFilesAreRejectedBeforeParsing) {
+  std::string big = "shapes:\n";
+  while (big.size() <= 256 * 1024) big += "  - {type: cylinder, from: [0, 0, 0], to: [0, 0, 0.014], radius: 0.0375}\n";
+  EXPECT_NE(parse_error(big).find("at most 262144"), std::string::npos);
+  big.resize(200 * 1024);
+  big = big.substr(0, big.rfind('\n') + 1);
+  EXPECT_EQ(parse_error(big).find("at most 262144"), std::string::npos);  // below the cap: parsed
+}
+
 // A quoted value is one printable line of bounded length, whatever bytes the file holds.
 TEST(Config, MessagesAreOneLineAndBounded) {
   const std::string value = "x\ny\rz" + std::string(5000, 'v');
