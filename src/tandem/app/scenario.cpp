@@ -88,7 +88,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     if (s.scheduling.tasks.empty()) root.fail("scheduling", "(no tasks)", "scheduling.tasks: a task model file");
     std::filesystem::path f = s.scheduling.tasks;
     if (f.is_relative()) f = path.parent_path() / f;
-    if (!std::filesystem::exists(f))
+    std::error_code no;  // a name that is not a path at all (e.g. too long) is simply not there
+    if (!std::filesystem::exists(f, no))
       root.fail("scheduling.tasks", s.scheduling.tasks, "an existing task model file (relative to the scenario's folder)");
     s.task_model = scheduling::load_task_model(f);
     return s;  // no robot or tool in the cell: the line is simulated at task level

@@ -134,15 +134,17 @@ ConfigNode::ConfigNode(std::shared_ptr<Shared> shared, YAML::Node node, std::str
     : shared_(std::move(shared)), node_(std::move(node)), path_(std::move(path)) {}
 
 namespace {
-/// Largest configuration file read, bytes. yaml-cpp parses about 1 MB/s (4000 flow-map lines,
-/// 400 kB: 0.65 s on a loaded machine here), and the loaders must answer within 1 s; the largest
-/// shipped file is 9 kB.
-constexpr std::size_t kMaxConfigBytes = 256 * 1024;
+/// Largest configuration file read, bytes. yaml-cpp parses about 1 MB/s on an idle core and 3-4
+/// times slower on this loaded machine, and a file is parsed twice (the structure check, then the
+/// tree): the fuzz test found a 400 kB tool file taking 1.35 s and a 204 kB scenario 1.1 s, and
+/// the loaders must answer within 1 s. The largest shipped file is 9 kB; 128 KiB leaves room
+/// for task models of ~150 tasks.
+constexpr std::size_t kMaxConfigBytes = 128 * 1024;
 
 void check_size(std::size_t bytes, const std::string& name) {
   if (bytes > kMaxConfigBytes)
     throw ConfigError::file_problem(
-        name, fmt::format("{} bytes; a configuration file may have at most {} (256 KiB)", bytes,
+        name, fmt::format("{} bytes; a configuration file may have at most {} (128 KiB)", bytes,
                           kMaxConfigBytes));
 }
 }  // namespace

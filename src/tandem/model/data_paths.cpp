@@ -26,15 +26,22 @@ std::vector<std::string> list_stems(const fs::path& dir) {
   return out;
 }
 
+/// exists() that answers "no" instead of throwing: a name from a file may be anything (a name
+/// longer than the system allows threw std::filesystem::filesystem_error, found by the fuzz test).
+bool file_exists(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec) && !ec;
+}
+
 fs::path find_in(const std::string& name_or_path, const fs::path& dir, const char* what) {
-  if (name_or_path.find('/') != std::string::npos || fs::exists(name_or_path)) {
-    if (!fs::exists(name_or_path))
+  if (name_or_path.find('/') != std::string::npos || file_exists(name_or_path)) {
+    if (!file_exists(name_or_path))
       throw ConfigError(name_or_path, what, name_or_path, "an existing file");
     return name_or_path;
   }
   for (const char* ext : {".yaml", ".urdf"}) {
     const fs::path p = dir / (name_or_path + ext);
-    if (fs::exists(p)) return p;
+    if (file_exists(p)) return p;
   }
   std::string known;
   for (const auto& s : list_stems(dir)) known += (known.empty() ? "" : ", ") + s;

@@ -60,14 +60,16 @@ HumanModel load_human(const std::filesystem::path& path) {
 
 std::filesystem::path find_human_file(const std::string& name_or_path) {
   namespace fs = std::filesystem;
-  if (name_or_path.find('/') != std::string::npos || fs::exists(name_or_path)) {
-    if (!fs::exists(name_or_path))
+  // The error_code forms: a name from a file may be anything, e.g. longer than a path may be.
+  std::error_code no;
+  if (name_or_path.find('/') != std::string::npos || fs::exists(name_or_path, no)) {
+    if (!fs::exists(name_or_path, no))
       throw ConfigError(name_or_path, "human", name_or_path, "an existing file");
     return name_or_path;
   }
   const fs::path dir = data_dir() / "models/humans";
   const fs::path p = dir / (name_or_path + ".yaml");
-  if (fs::exists(p)) return p;
+  if (fs::exists(p, no)) return p;
   std::vector<std::string> stems;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec))

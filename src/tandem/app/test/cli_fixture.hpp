@@ -1,6 +1,7 @@
 #pragma once
 // Shared by the end-to-end CLI tests: run the real tandem binary in a scratch folder.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -36,12 +37,15 @@ inline CliResult run_tandem(const std::string& args, const fs::path& cwd) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, ss.str()};
 }
 
-/// A fresh scratch folder per test (suite and test name: unique across parallel test processes).
+/// A fresh scratch folder per test (suite, test name and process id: unique across parallel test
+/// processes and across checkouts).
 class CliFixture : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("tandem_" + std::string(info->test_suite_name()) + "_" + info->name());
+    // The process id too: other checkouts on the machine run the same tests at the same time.
+    dir_ = fs::temp_directory_path() / ("tandem_" + std::string(info->test_suite_name()) + "_" +
+                                        info->name() + "_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -186,13 +186,13 @@ TEST(Config, AliasesAndSecondDocumentsAreRejected) {
   EXPECT_EQ(ConfigNode::parse_string("---\na: &x 1\n", "s.yaml").number("a"), 1.0);
 }
 
-// yaml-cpp needs about 1 s per MB: a file of 400 kB (4000 repeated lines, found by the fuzz
-// test) took 0.65-1.35 s; the size is checked before parsing.
+// yaml-cpp needs about 1 s per MB: files of 400 kB and 204 kB (repeated lines, found by the
+// fuzz test) took 1.35 s and 1.1 s on the loaded machine; the size is checked before parsing.
 TEST(Config, OversizedFilesAreRejectedBeforeParsing) {
   std::string big = "shapes:\n";
-  while (big.size() <= 256 * 1024) big += "  - {type: cylinder, from: [0, 0, 0], to: [0, 0, 0.014], radius: 0.0375}\n";
-  EXPECT_NE(parse_error(big).find("at most 262144"), std::string::npos);
-  big.resize(200 * 1024);
+  while (big.size() <= 128 * 1024) big += "  - {type: cylinder, from: [0, 0, 0], to: [0, 0, 0.014], radius: 0.0375}\n";
+  EXPECT_NE(parse_error(big).find("at most 131072"), std::string::npos);
+  big.resize(100 * 1024);
   big = big.substr(0, big.rfind('\n') + 1);
   EXPECT_EQ(parse_error(big).find("at most 262144"), std::string::npos);  // below the cap: parsed
 }
