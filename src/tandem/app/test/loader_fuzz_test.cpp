@@ -3,13 +3,14 @@
 // (taught path, psi log, identification log, reaching dataset and its dataset.json, S-ANN model,
 // URDF) are mutated by a seeded TextMutator and loaded. Every input must either load or be
 // rejected with a ConfigError whose one-line message names the file; nothing else may escape, and
-// no input may take longer than kMaxSecondsPerInput.
+// no input may take longer than kMaxSecondsPerInput of CPU time.
 //
-// Inputs per loader: TANDEM_FUZZ_ITERATIONS (default kDefaultIterations, sized for CI: all
-// loaders together take well under a minute in the Release build); TANDEM_FUZZ_SEED changes the
-// sequence. Each test prints one line of figures: inputs, accepted, rejected, rejections that
-// name a line, the slowest input. An input that fails is kept in the build folder
-// (fuzz-failures/<loader>-<index>.*) with its index, so it can be replayed.
+// Inputs per loader: TANDEM_FUZZ_ITERATIONS (default kDefaultIterations, sized for CI: about
+// 50 s of CPU for all 18 loaders in the Release build); TANDEM_FUZZ_SEED changes the sequence.
+// Each test prints one line of figures: inputs, accepted, rejected, rejections that name a line,
+// the slowest input (CPU time, which the limit applies to, and wall time). An input that fails is
+// kept in the build folder (fuzz-failures/<loader>-<index>-<file>) so it can be replayed.
+#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -53,7 +54,7 @@ namespace fs = std::filesystem;
 
 /// CI size: a few thousand inputs per loader.
 constexpr long kDefaultIterations = 2000;
-/// The limit on one input (a loader reads a file of a few kB to a few MB).
+/// The limit on one input, s of CPU time (a loader reads a file of a few kB to a few MB).
 constexpr double kMaxSecondsPerInput = 1.0;
 
 long iterations() {
@@ -100,9 +101,18 @@ struct LoaderSpec {
 
 struct FuzzFigures {
   long inputs = 0, accepted = 0, rejected = 0, rejected_with_line = 0, failures = 0;
-  double max_seconds = 0.0;
+  double max_seconds = 0.0;      ///< CPU time of the slowest input (the limit applies to this)
+  double max_wall_seconds = 0.0; ///< wall time of the slowest input by the wall clock
   long slowest = -1;
 };
+
+/// CPU time of this thread, s: what an input costs, whatever else the machine is doing (on the
+/// shared build machine, at load 8 on 2 cores, wall times of the same input vary 4-fold).
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
 
 /// "file:12: ..." names a line; a file-level problem (e.g. a truncated header) may not.
 bool names_a_line(const std::string& msg, const std::string& dir) {
@@ -147,6 +157,7 @@ FuzzFigures run_fuzz(const LoaderSpec& spec) {
     const fs::path file = dir / s.name;
     write_text(file, input);
     std::string problem;
+    const double c0 = thread_cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
     try {
       spec.load(dir, file);
@@ -162,12 +173,14 @@ FuzzFigures run_fuzz(const LoaderSpec& spec) {
     } catch (const std::exception& e) {
       problem = std::string("not a ConfigError: ") + e.what();
     }
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double dt = thread_cpu_seconds() - c0;
+    f.max_wall_seconds = std::max(f.max_wall_seconds, wall);
     if (dt > f.max_seconds) {
       f.max_seconds = dt;
       f.slowest = i;
     }
-    if (dt > kMaxSecondsPerInput) problem += fmt::format(" (took {:.3f} s)", dt);
+    if (dt > kMaxSecondsPerInput) problem += fmt::format(" (took {:.3f} s CPU, {:.3f} s wall)", dt, wall);
     if (!problem.empty()) {
       ++f.failures;
       if (f.failures <= 5) {
@@ -180,17 +193,17 @@ FuzzFigures run_fuzz(const LoaderSpec& spec) {
     write_text(file, s.text);  // the next input starts from the seeds again
     ++f.inputs;
     if (f.inputs % 10000 == 0 && f.inputs < n) {  // long runs: figures so far, if cut short
-      std::printf("[fuzz] %-28s %ld inputs so far: accepted %ld rejected %ld failures %ld slowest %.4f s\n",
-                  spec.name.c_str(), f.inputs, f.accepted, f.rejected, f.failures, f.max_seconds);
+      std::printf("[fuzz] %-28s %ld inputs so far: accepted %ld rejected %ld failures %ld slowest %.4f s CPU, %.4f s wall\n",
+                  spec.name.c_str(), f.inputs, f.accepted, f.rejected, f.failures, f.max_seconds, f.max_wall_seconds);
       std::fflush(stdout);
     }
   }
   fs::remove_all(dir);
   std::printf(
-      "[fuzz] %-28s inputs %ld  accepted %ld  rejected %ld (%ld name a line)  not-ConfigError "
-      "or unclear %ld  slowest input %.4f s (#%ld)\n",
+      "[fuzz] %-28s inputs %ld  accepted %ld  rejected %ld (%ld name a line)  not-ConfigError, "
+      "unclear or slow %ld  slowest input %.4f s CPU (#%ld), slowest wall %.4f s\n",
       spec.name.c_str(), f.inputs, f.accepted, f.rejected, f.rejected_with_line, f.failures,
-      f.max_seconds, f.slowest);
+      f.max_seconds, f.slowest, f.max_wall_seconds);
   return f;
 }
 
