@@ -89,7 +89,13 @@ int run_demo(const CommonRunFlags& f) {
 
 int identify_tool(const std::string& log, bool json) {
   const auto samples = interaction::read_identification_log(log);
-  const interaction::ToolFit fit = interaction::identify_tool(samples);
+  const interaction::ToolFit fit = [&] {
+    try {
+      return interaction::identify_tool(samples);
+    } catch (const ConfigError& e) {  // e.g. too few samples: a problem of the log, so name it
+      throw ConfigError(log, e.key(), e.value(), e.allowed());
+    }
+  }();
   const auto metrics = app::fit_metrics(fit);
   const bool ok = fit.physical && fit.rank == 16;
   if (json) {
@@ -299,10 +305,13 @@ int main(int argc, char** argv) {
     if (*schedule) return app::run_schedule_command(sched_opts);
     if (const auto rc = app::run_prediction_command()) return *rc;
   } catch (const ConfigError& e) {
+    // Every bad-input path of every command ends here: the loaders and option checks throw
+    // ConfigError (file, line, key, value, what is allowed), never anything else.
     std::cerr << "error: " << e.what() << std::endl;
     return kBadInput;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << std::endl;
+    // Not the input: the run could not complete (a write failed, an internal fault).
+    std::cerr << "error: the run could not complete: " << e.what() << std::endl;
     return kChecksFailed;
   }
   return kOk;
