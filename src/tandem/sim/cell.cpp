@@ -1,33 +1,17 @@
 #include "tandem/sim/cell.hpp"
 
 #include <cmath>
-#include <cstring>
 #include <stdexcept>
 
 #include <fmt/format.h>
 #include <mujoco/mujoco.h>
 
 #include "tandem/model/mjcf.hpp"
+#include "tandem/sim/mjcf_string_loader.hpp"
 
 namespace tandem::sim {
 
 namespace {
-
-mjModel* load_model_from_string(const std::string& xml) {
-  auto vfs = std::make_unique<mjVFS>();  // large struct: keep it off the stack
-  mj_defaultVFS(vfs.get());
-  const char* name = "tandem_cell.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
-    throw std::runtime_error("MuJoCo: cannot create the in-memory model file");
-  const int i = mj_findFileVFS(vfs.get(), name);
-  std::memcpy(vfs->filedata[i], xml.data(), xml.size());
-  char err[1024] = {0};
-  mjModel* m = mj_loadXML(name, vfs.get(), err, sizeof err);
-  mj_deleteVFS(vfs.get());
-  if (m == nullptr)
-    throw std::runtime_error(std::string("MuJoCo rejected the generated model: ") + err);
-  return m;
-}
 
 int require_id(const mjModel* m, int type, const std::string& name) {
   const int id = mj_name2id(m, type, name.c_str());
@@ -75,7 +59,7 @@ Cell::Cell(const model::RobotDescription& robot, const std::optional<model::Tool
   o.add_hand = with_hand;
   o.hand_mass = params_.hand.mass;
   mjcf_ = model::make_mjcf(robot_, tool, o);
-  m_ = load_model_from_string(mjcf_);
+  m_ = load_mjcf_string(mjcf_, "generated model");
   d_ = mj_makeData(m_);
   for (const auto& j : robot_.joints) {
     const int id = require_id(m_, mjOBJ_JOINT, j.name);

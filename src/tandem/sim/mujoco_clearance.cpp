@@ -2,7 +2,6 @@
 
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <stdexcept>
 
@@ -11,27 +10,11 @@
 
 #include "tandem/core/config.hpp"
 #include "tandem/core/numbers.hpp"
+#include "tandem/sim/mjcf_string_loader.hpp"
 
 namespace tandem::sim {
 
 namespace {
-
-// Named apart from cell.cpp's loader (unity builds put both in one translation unit).
-mjModel* load_clearance_model(const std::string& xml) {
-  auto vfs = std::make_unique<mjVFS>();  // large struct: keep it off the stack
-  mj_defaultVFS(vfs.get());
-  const char* name = "tandem_clearance.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), name, static_cast<int>(xml.size())) != 0)
-    throw std::runtime_error("MuJoCo: cannot create the in-memory model file");
-  const int i = mj_findFileVFS(vfs.get(), name);
-  std::memcpy(vfs->filedata[i], xml.data(), xml.size());
-  char err[1024] = {0};
-  mjModel* m = mj_loadXML(name, vfs.get(), err, sizeof err);
-  mj_deleteVFS(vfs.get());
-  if (m == nullptr)
-    throw std::runtime_error(std::string("MuJoCo rejected the clearance model: ") + err);
-  return m;
-}
 
 /// The cell's model with one mocap body and capsule per body part before </worldbody>.
 std::string with_person(const std::string& cell_mjcf) {
@@ -56,7 +39,7 @@ MujocoClearance::MujocoClearance(const std::string& cell_mjcf, int dof,
     : mjcf_(with_person(cell_mjcf)), dof_(dof), margin_(margin) {
   if (!(margin > 0.0 && margin <= 10.0))
     throw ConfigError("MujocoClearance", "margin", fmt::format("{:g}", margin), "(0, 10] m");
-  m_ = load_clearance_model(mjcf_);
+  m_ = load_mjcf_string(mjcf_, "clearance model");
   d_ = mj_makeData(m_);
   if (dof < 1 || dof > m_->njnt) {
     mj_deleteData(d_);
