@@ -57,15 +57,21 @@ if(TARGET tandem_app_tests)
 endif()
 
 # Every shipped safety scenario in full (all its people and its whole duration) through the CLI,
-# under the ctest label "full" (issue 15); `make test` runs all of ctest, so these too. The exit
-# code is the scenario's checks (0 passed, 1 failed). Wall times: docs/safety-barriers.md.
+# under the ctest label "full" (issue 15); `make test` runs all of ctest, so these too. A full run
+# must pass the scenario's checks (exit 0). With a golden summary for seed 1 (the scenarios' own
+# seed) the full run is that golden test too (below), so CI runs each of them once.
+# Wall times: docs/safety-barriers.md.
 file(GLOB TANDEM_SAFETY_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/safety-*.yaml)
+set(TANDEM_FULL_STEMS "")
 foreach(scenario ${TANDEM_SAFETY_SCENARIOS})
   get_filename_component(stem ${scenario} NAME_WE)
-  add_test(NAME full.${stem}
-           COMMAND tandem run ${scenario} --json --out ${PROJECT_BINARY_DIR}/full-runs
-           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
-  set_tests_properties(full.${stem} PROPERTIES LABELS full TIMEOUT 900)
+  list(APPEND TANDEM_FULL_STEMS ${stem})
+  if(NOT EXISTS ${PROJECT_SOURCE_DIR}/tests/golden/${stem}-seed1.json)
+    add_test(NAME full.${stem}
+             COMMAND tandem run ${scenario} --json --out ${PROJECT_BINARY_DIR}/full-runs
+             WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+    set_tests_properties(full.${stem} PROPERTIES LABELS full TIMEOUT 900)
+  endif()
 endforeach()
 
 # Golden summaries (issue 17): the runners ported onto the runtime give the pre-port summary.json
@@ -82,13 +88,24 @@ foreach(golden ${TANDEM_GOLDEN_SUMMARIES})
   endif()
   set(stem ${CMAKE_MATCH_1})
   set(seed ${CMAKE_MATCH_2})
-  if(NOT seed IN_LIST TANDEM_GOLDEN_SEEDS)
+  set(full FALSE)
+  if(stem IN_LIST TANDEM_FULL_STEMS AND seed EQUAL 1)
+    set(full TRUE)
+  endif()
+  if(NOT seed IN_LIST TANDEM_GOLDEN_SEEDS AND NOT full)
     continue()
   endif()
-  add_test(NAME golden.${name}
+  if(full)
+    set(test_name full.${stem})
+    set(labels "full;golden")
+  else()
+    set(test_name golden.${name})
+    set(labels golden)
+  endif()
+  add_test(NAME ${test_name}
            COMMAND ${CMAKE_COMMAND} -DTANDEM=$<TARGET_FILE:tandem>
                    -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/${stem}.yaml -DSEED=${seed}
-                   -DGOLDEN=${golden} -DOUT=${PROJECT_BINARY_DIR}/golden-runs
+                   -DGOLDEN=${golden} -DOUT=${PROJECT_BINARY_DIR}/golden-runs -DEXPECT_PASS=${full}
                    -P ${PROJECT_SOURCE_DIR}/tests/golden/compare.cmake)
-  set_tests_properties(golden.${name} PROPERTIES LABELS golden TIMEOUT 300)
+  set_tests_properties(${test_name} PROPERTIES LABELS "${labels}" TIMEOUT 900)
 endforeach()

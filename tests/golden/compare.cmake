@@ -2,7 +2,9 @@
 # summary.json with the stored pre-port one, line by line as nlohmann::json prints it (keys
 # sorted, numbers as printed: the run is deterministic, so equal means bit-identical). Lines of
 # the fields that depend on the wall clock or the run folder are left out on both sides.
-#   cmake -DTANDEM=<binary> -DSCENARIO=<yaml> -DSEED=<n> -DGOLDEN=<json> -DOUT=<dir> -P compare.cmake
+#   cmake -DTANDEM=<binary> -DSCENARIO=<yaml> -DSEED=<n> -DGOLDEN=<json> -DOUT=<dir> [-DEXPECT_PASS=1] -P compare.cmake
+# EXPECT_PASS=1 also requires exit 0 (the scenario's own checks passed): the "full" runs of the
+# shipped safety scenarios are their seed-1 golden runs, so CI runs each of them once.
 cmake_minimum_required(VERSION 3.20)
 foreach(v TANDEM SCENARIO SEED GOLDEN OUT)
   if(NOT DEFINED ${v})
@@ -15,6 +17,9 @@ execute_process(COMMAND ${TANDEM} run ${SCENARIO} --seed ${SEED} --json --out ${
 # Exit 1 only says a check failed, which the golden file records too; 2 and above are errors.
 if(NOT rc EQUAL 0 AND NOT rc EQUAL 1)
   message(FATAL_ERROR "tandem run ${SCENARIO} --seed ${SEED} exited ${rc}:\n${stderr}")
+endif()
+if(EXPECT_PASS AND NOT rc EQUAL 0)
+  message(FATAL_ERROR "tandem run ${SCENARIO} --seed ${SEED}: its checks failed (exit ${rc}):\n${stdout}")
 endif()
 string(JSON folder ERROR_VARIABLE json_error GET "${stdout}" run_folder)
 if(json_error)
