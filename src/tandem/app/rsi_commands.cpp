@@ -122,16 +122,18 @@ double percentile(std::vector<double> v, double q) {
 int run_fake_controller(const FakeOptions& o) {
   std::optional<Scenario> scenario;
   auto [robot, q_start] = robot_and_start(o.source, scenario);
-  runtime::RsiFakeControllerParams p;
+  // A scenario's cell.runtime.fake_rsi (its RSI cycle, its seed) unless an option says otherwise.
+  runtime::RsiFakeControllerParams p = scenario ? scenario->runtime.fake_rsi : runtime::RsiFakeControllerParams{};
+  const auto given = [&](const char* option) { return !scenario || fake_cmd->count(option) > 0; };
   p.sensor_port = o.port;
-  p.period = o.period_ms * 1e-3;
-  p.latency = o.latency_ms * 1e-3;
-  p.jitter = o.jitter_ms * 1e-3;
-  p.loss = o.loss;
-  p.late_limit = o.late_limit;
-  p.holdon = o.holdon;
+  p.period = given("--period-ms") ? o.period_ms * 1e-3 : scenario->runtime.rsi.period;
+  if (given("--latency-ms")) p.latency = o.latency_ms * 1e-3;
+  if (given("--jitter-ms")) p.jitter = o.jitter_ms * 1e-3;
+  if (given("--loss")) p.loss = o.loss;
+  if (given("--late-limit")) p.late_limit = o.late_limit;
+  if (given("--holdon")) p.holdon = o.holdon;
   p.use_mujoco = !o.kinematic;
-  p.seed = o.seed;
+  p.seed = given("--seed") ? o.seed : static_cast<std::uint64_t>(scenario->cell.seed);
   // A walk-through scenario: its cell with the tool and the painter who teaches by hand.
   const bool painter = scenario && scenario->type == "walkthrough" && !o.kinematic;
   std::unique_ptr<WalkthroughFakeCell> walkthrough;
@@ -148,8 +150,7 @@ int run_fake_controller(const FakeOptions& o) {
         "HOLDON={}, late limit {}; Ctrl-C to end\n",
         robot.name, robot.dof(),
         o.kinematic ? "kinematic" : painter ? "MuJoCo cell, the scenario's painter at the tool" : "MuJoCo cell",
-        o.period_ms, o.port,
-        o.holdon, o.late_limit);
+        1e3 * p.period, o.port, p.holdon, p.late_limit);
   std::signal(SIGINT, on_sigint);
   std::signal(SIGTERM, on_sigint);
   const double chunk = 0.1;  // s: run in slices so Ctrl-C is seen
@@ -173,6 +174,13 @@ int run_fake_controller(const FakeOptions& o) {
                    {"limited_cycles", c.limited},
                    {"waiting_cycles", c.waiting},
                    {"stopped", fc.stopped()},
+                   {"period_ms", 1e3 * p.period},
+                   {"latency_ms", 1e3 * p.latency},
+                   {"jitter_ms", 1e3 * p.jitter},
+                   {"loss", p.loss},
+                   {"late_limit", p.late_limit},
+                   {"holdon", p.holdon},
+                   {"seed", p.seed},
                    {"stop_reason", fc.stop_reason()}};
   if (o.json) {
     std::cout << j.dump() << std::endl;
@@ -293,7 +301,8 @@ void add_rsi_commands(CLI::App& cli) {
       "waits\n"
       "for the <Sen> answer with the same IPOC within the cycle and moves the MuJoCo cell toward\n"
       "start + AK within the robot's limits; counts late answers and stops beyond --late-limit;\n"
-      "prints its counters at the end (exit 1 if it stopped the motion)");
+      "prints its counters at the end (exit 1 if it stopped the motion). With a scenario, its\n"
+      "cell.runtime.fake_rsi, cell.runtime.rsi.period and cell.seed are the defaults of the options");
   auto& f = fake_opts;
   fake_cmd
       ->add_option("source", f.source,

@@ -41,7 +41,21 @@ Scenario load_scenario(const std::filesystem::path& path) {
   s.controller_rate =
       root.number("controller_rate", s.controller_rate, Range::closed(10.0, 10000.0));
   s.record_rate = root.number("record_rate", s.record_rate, Range::closed(1.0, 10000.0));
-  if (auto c = root.find("cell")) read_params(*c, s.cell);
+  if (auto c = root.find("cell")) {
+    read_params(*c, s.cell);
+    if (auto r = c->find("runtime")) {
+      read_params(*r, s.runtime);
+      try {
+        s.runtime.validate();
+      } catch (const ConfigError& e) {  // reported at the key's line, as the range checks are
+        const auto dot = e.key().find('.');
+        const std::string section = e.key().substr(0, dot), key = e.key().substr(dot + 1);
+        const std::optional<ConfigNode> sec = r->find(section);
+        if (sec && sec->has(key)) sec->fail(key, sec->value_text(key), e.allowed());
+        r->fail(section, r->value_text(section), key + ": " + e.allowed());
+      }
+    }
+  }
   if (walkthrough) {
     read_params(root, s.walkthrough);
   } else if (excitation) {
@@ -136,6 +150,7 @@ YAML::Node Scenario::resolved() const {
   n["controller_rate"] = controller_rate;
   n["record_rate"] = record_rate;
   n["cell"] = params_to_yaml(cell);
+  n["cell"]["runtime"] = params_to_yaml(runtime);
   if (type == "walkthrough") {
     const YAML::Node w = params_to_yaml(walkthrough);
     for (const auto& kv : w) n[kv.first.as<std::string>()] = kv.second;

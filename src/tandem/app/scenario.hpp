@@ -15,6 +15,7 @@
 #include "tandem/app/safety_scenario.hpp"
 #include "tandem/interaction/walkthrough.hpp"
 #include "tandem/motion/joint_playback.hpp"
+#include "tandem/runtime/cell_runtime_params.hpp"
 #include "tandem/scheduling/line_simulation.hpp"
 #include "tandem/scheduling/task_model.hpp"
 #include "tandem/sim/cell.hpp"
@@ -127,6 +128,7 @@ struct Scenario {
   double controller_rate = 1000.0;  ///< Hz
   double record_rate = 500.0;       ///< Hz, rows of the CSV log
   sim::CellParams cell;
+  runtime::CellRuntimeParams runtime;  ///< cell.runtime: executor, RSI link, fake RSI controller
   LissajousParams trajectory;          ///< cartesian_tracking
   WalkthroughScenario walkthrough;     ///< walkthrough
   ExcitationScenario excitation;       ///< tool_excitation

@@ -25,8 +25,6 @@ struct RunOptions {
   std::optional<double> duration;  ///< overrides duration (s)
   /// The robot behind the loop (--driver): the MuJoCo cell unless a real driver is chosen.
   DriverChoice driver;
-  /// s without a packet before a real driver faults with timeout (RsiDriverParams::timeout).
-  double driver_timeout = 0.1;
   /// Periods the simulated worker lane takes for a job (ported runners: walk-through); 0 gives
   /// the run that did the work inside the control period.
   int worker_latency_periods = 0;

@@ -121,12 +121,15 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
   const model::Kinematics kin(robot, robot.flange_to_tool_mount() * tool.tcp);
   const WalkthroughOperator op = walkthrough_operator(s);  // the program needs the path's timing
 
-  runtime::RsiDriverParams dp;
+  // cell.runtime.rsi, with the controller's address and our port from --robot.
+  runtime::RsiDriverParams dp = s.runtime.rsi;
   dp.robot_address = o.driver.robot.host;
   dp.port = o.driver.robot.port;
-  dp.bind_address = o.driver.robot.host.rfind("127.", 0) == 0 ? "127.0.0.1" : "0.0.0.0";
+  // Left at its default, the local address follows the robot's: loopback or all interfaces
+  // (127.0.0.1 cannot receive from another machine).
+  if (dp.bind_address == runtime::RsiDriverParams{}.bind_address)
+    dp.bind_address = o.driver.robot.host.rfind("127.", 0) == 0 ? "127.0.0.1" : "0.0.0.0";
   dp.dof = robot.dof();
-  dp.timeout = o.driver_timeout;
   runtime::RsiDriver driver(dp);
   // Every period-dependent parameter at the controller's period (RSI: 4 ms), not controller_rate.
   const double period = driver.info().period;
@@ -148,10 +151,10 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
   pipeline.add(program);
   pipeline.add(measured);
   for (runtime::Stage* st : o.stages_after) pipeline.add(*st);
-  runtime::RealtimeExecutorParams ep;
-  // The controller enforces the answer deadline itself (its late limit); our watchdog stops
-  // only when packets stop for as long as the driver's timeout.
-  ep.watchdog_margin = dp.timeout;
+  runtime::RealtimeExecutorParams ep = s.runtime.executor;
+  // The controller enforces the answer deadline itself (its late limit); by default our
+  // watchdog stops only when packets stop for as long as the driver's timeout.
+  if (ep.watchdog_margin == 0.0) ep.watchdog_margin = dp.timeout;
   runtime::RealtimeExecutor executor(driver, pipeline, ep);
 
   const auto t0 = std::chrono::steady_clock::now();

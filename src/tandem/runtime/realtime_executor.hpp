@@ -28,6 +28,7 @@
 #include <string>
 #include <thread>
 
+#include "tandem/core/config.hpp"
 #include "tandem/runtime/event_log.hpp"
 #include "tandem/runtime/jitter_histogram.hpp"
 #include "tandem/runtime/robot_driver.hpp"
@@ -43,6 +44,14 @@ struct RealtimeExecutorParams {
   std::int64_t histogram_bin_ns = 1'000;  ///< ns, jitter histogram resolution
   int histogram_bins = 10'000;            ///< bins (beyond them: one overflow bin)
   std::size_t event_capacity = 1024;      ///< events kept (EventLog)
+
+  /// The keys a scenario sets in `cell.runtime.executor` (the period is the driver's).
+  template <class V>
+  void visit(V& v) {
+    v("watchdog_margin", watchdog_margin, Range::closed(0.0, 10.0), "s");
+    v("lock_memory", lock_memory);
+    v("fifo_priority", fifo_priority, Range::closed(0, 99));
+  }
 };
 
 /// What the operating system granted when the loop thread started.

@@ -32,6 +32,7 @@
 
 #include <netinet/in.h>
 
+#include "tandem/core/config.hpp"
 #include "tandem/runtime/robot_driver.hpp"
 #include "tandem/runtime/rsi_protocol.hpp"
 
@@ -51,6 +52,20 @@ struct RsiDriverParams {
   int restart_jump_periods = 25;
   /// Checks the values (period 4 or 12 ms, dof 1..6, port range, ...); throws ConfigError.
   void validate() const;
+
+  /// The keys a scenario sets in `cell.runtime.rsi` (the robot's address and its axis count come
+  /// from `--robot` and the robot model). Ranges are the coarse ones; validate() the rest.
+  template <class V>
+  void visit(V& v) {
+    v("bind_address", bind_address);
+    v("port", port, Range::closed(0, 65535));
+    v("period", period, Range::closed(0.004, 0.012), "s");
+    v("timeout", timeout, Range::closed(0.004, 10.0), "s");
+    v("start_timeout", start_timeout, Range::open_closed(0.0, 600.0), "s");
+    v("late_factor", late_factor, Range::closed(1.0, 10.0), "periods");
+    v("max_start_deviation", max_start_deviation, Range::open_closed(0.0, 3.2), "rad");
+    v("restart_jump_periods", restart_jump_periods, Range::closed(1, 1'000'000), "periods");
+  }
 };
 
 /// Counters since start(), readable at any time from the thread that calls read()/write().

@@ -32,6 +32,7 @@
 #include <random>
 #include <string>
 
+#include "tandem/core/config.hpp"
 #include "tandem/core/types.hpp"
 #include "tandem/model/robot_description.hpp"
 
@@ -59,6 +60,19 @@ struct RsiFakeControllerParams {
   std::uint64_t seed = 1;
   /// Throws ConfigError for values out of range.
   void validate() const;
+
+  /// The keys a scenario sets in `cell.runtime.fake_rsi` (the port and period come from the
+  /// command line, the seed from `cell.seed`).
+  template <class V>
+  void visit(V& v) {
+    v("latency", latency, Range::closed(0.0, 1.0), "s");
+    v("jitter", jitter, Range::closed(0.0, 1.0), "s");
+    v("loss", loss, Range::closed(0.0, 1.0));
+    v("late_limit", late_limit, Range::closed(0, 100000));
+    v("holdon", holdon, Range::closed(0, 1));
+    v("send_extensions", send_extensions);
+    v("enabling", enabling);
+  }
 };
 
 struct RsiFakeCounters {

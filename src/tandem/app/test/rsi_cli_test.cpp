@@ -80,6 +80,32 @@ TEST_F(RsiCli, BadInputExitsTwo) {
   EXPECT_EQ(test::run_tandem("fake-controller rsi kuka_lwr4 --seconds 1", dir_).code, 2);
 }
 
+// A scenario's cell.runtime gives the fake controller its defaults; an option given wins.
+TEST_F(RsiCli, TheScenarioSetsTheFakeControllerAndOptionsOverrideIt) {
+  std::ofstream(dir_ / "link.yaml")
+      << "name: link\ncell:\n  seed: 4\n  runtime:\n    rsi: {period: 0.012}\n"
+         "    fake_rsi: {latency: 0.002, late_limit: 7, holdon: 0}\n";
+  const auto fake = [&](const std::string& options) {
+    const auto r = test::run_tandem("fake-controller rsi link.yaml --kinematic --seconds 0.05 --json --port 1 " + options, dir_);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return nlohmann::json::parse(r.out, nullptr, false);
+  };
+  const auto from_file = fake("");
+  ASSERT_FALSE(from_file.is_discarded());
+  EXPECT_EQ(from_file["period_ms"], 12.0);
+  EXPECT_EQ(from_file["latency_ms"], 2.0);
+  EXPECT_EQ(from_file["late_limit"], 7);
+  EXPECT_EQ(from_file["holdon"], 0);
+  EXPECT_EQ(from_file["seed"], 4);
+  const auto overridden = fake("--late-limit 3 --holdon 1 --period-ms 4 --seed 9");
+  ASSERT_FALSE(overridden.is_discarded());
+  EXPECT_EQ(overridden["period_ms"], 4.0);
+  EXPECT_EQ(overridden["latency_ms"], 2.0);  // not given: still the file's
+  EXPECT_EQ(overridden["late_limit"], 3);
+  EXPECT_EQ(overridden["holdon"], 1);
+  EXPECT_EQ(overridden["seed"], 9);
+}
+
 TEST_F(RsiCli, CheckAgainstTheFakeControllerEndsWithStop) {
   const auto r = link("ur5 --kinematic --seconds 5", "--seconds 1 --json");
   ASSERT_EQ(r.code, 0) << r.err;

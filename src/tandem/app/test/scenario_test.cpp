@@ -63,5 +63,45 @@ TEST(Scenario, CrossFieldChecksNameTheKey) {
   EXPECT_EQ(error_of("tool: none\n"), "");
 }
 
+// cell.runtime: the executor, the RSI link and the fake controller in the scenario file, checked
+// like every other key, and written back into the resolved configuration.
+TEST(Scenario, CellRuntimeSectionIsReadCheckedAndWrittenBack) {
+  const Scenario s = load_scenario(write(
+      "name: t\ncell:\n  seed: 3\n  runtime:\n    executor: {watchdog_margin: 0.02, fifo_priority: 60}\n"
+      "    rsi: {port: 50000, period: 0.012, timeout: 0.5}\n    fake_rsi: {latency: 0.002, holdon: 0}\n"));
+  EXPECT_EQ(s.runtime.executor.watchdog_margin, 0.02);
+  EXPECT_EQ(s.runtime.executor.fifo_priority, 60);
+  EXPECT_TRUE(s.runtime.executor.lock_memory);  // the default
+  EXPECT_EQ(s.runtime.rsi.port, 50000);
+  EXPECT_EQ(s.runtime.rsi.period, 0.012);
+  EXPECT_EQ(s.runtime.fake_rsi.latency, 0.002);
+  EXPECT_EQ(s.runtime.fake_rsi.holdon, 0);
+  YAML::Emitter out;
+  out << s.resolved();
+  const Scenario again = load_scenario(write(out.c_str()));
+  EXPECT_EQ(again.runtime.rsi.timeout, 0.5);
+  EXPECT_EQ(again.runtime.fake_rsi.holdon, 0);
+  EXPECT_EQ(again.cell.seed, 3);
+}
+
+TEST(Scenario, CellRuntimeErrorsNameTheKeyTheLineAndWhatIsAllowed) {
+  // A range of visit(): file:line, key path, allowed interval.
+  const std::string range = error_of("cell:\n  runtime:\n    executor: {fifo_priority: 120}\n");
+  EXPECT_NE(range.find("cell.runtime.executor.fifo_priority"), std::string::npos) << range;
+  EXPECT_NE(range.find(":3"), std::string::npos) << range;
+  // A check only validate() makes (the RSI cycles are 4 and 12 ms), at the key's own line.
+  const std::string cycle = error_of("cell:\n  runtime:\n    rsi:\n      period: 0.008\n");
+  EXPECT_NE(cycle.find("cell.runtime.rsi.period"), std::string::npos) << cycle;
+  EXPECT_NE(cycle.find("0.004 or 0.012"), std::string::npos) << cycle;
+  EXPECT_NE(cycle.find(":4"), std::string::npos) << cycle;
+  // The timeout must cover a period: reported against the key the file set.
+  const std::string timeout = error_of("cell:\n  runtime:\n    rsi: {period: 0.012, timeout: 0.005}\n");
+  EXPECT_NE(timeout.find("cell.runtime.rsi.timeout"), std::string::npos) << timeout;
+  // A typo is an unknown key, as everywhere.
+  const std::string typo = error_of("cell:\n  runtime:\n    rsi: {prot: 50000}\n");
+  EXPECT_NE(typo.find("prot"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("port"), std::string::npos) << typo;
+}
+
 }  // namespace
 }  // namespace tandem::app

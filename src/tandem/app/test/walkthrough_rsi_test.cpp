@@ -63,7 +63,7 @@ void print(const char* what, const RunResult& r) {
 }
 
 TEST(WalkthroughRsi, TaughtAndPlayedBackThroughRsiMatchesTheInProcessRun) {
-  const Scenario s = one_stroke();
+  Scenario s = one_stroke();
   const RunResult sim = run_walkthrough(s, options("tandem_walkthrough_rsi_sim", 0));
   ASSERT_TRUE(sim.passed()) << sim.failed_checks.front();
 
@@ -78,7 +78,7 @@ TEST(WalkthroughRsi, TaughtAndPlayedBackThroughRsiMatchesTheInProcessRun) {
   RunResult rsi;
   try {
     RunOptions o = options("tandem_walkthrough_rsi", port);
-    o.driver_timeout = 0.5;
+    s.runtime.rsi.timeout = 0.5;
     rsi = run_walkthrough_rsi(s, o);
   } catch (const std::exception& e) {
     robot.controller().request_stop();
