@@ -16,6 +16,7 @@
 #include "tandem/runtime/realtime_executor.hpp"
 #include "tandem/runtime/recorder.hpp"
 #include "tandem/runtime/rsi_driver.hpp"
+#include "tandem/runtime/supervisor.hpp"
 #include "tandem/sim/cell.hpp"
 
 namespace tandem::app {
@@ -25,18 +26,20 @@ namespace wt_rsi {  // unique names: app/ is built as a unity build
 
 /// What Tandem can tell from the measurements alone: the measured TCP (forward kinematics of
 /// the driver's joints) while teaching and playing back, the driver's faults, and when the
-/// program is done. Runs after the program, on the executor's thread; preallocated.
+/// program is done. Runs after the program, on the executor's thread; preallocated. It also
+/// tells the supervisor the next period's policy: the enabling switch is needed while teaching
+/// (hand guiding) and not for the pause, the approach and the playback (autonomous motion).
 class MeasuredWalkthrough : public runtime::Stage {
  public:
-  MeasuredWalkthrough(const WalkthroughStage& w, const model::Kinematics& kin, double period,
-                      std::size_t rows)
-      : w_(w), kin_(kin), period_(period), log_(columns(), rows) {
+  MeasuredWalkthrough(const WalkthroughStage& w, runtime::Supervisor& supervisor,
+                      const model::Kinematics& kin, double period, std::size_t rows)
+      : w_(w), supervisor_(supervisor), kin_(kin), period_(period), log_(columns(), rows) {
     played_.reserve(rows), played_time_.reserve(rows), played_tp_.reserve(rows);
   }
   const char* name() const noexcept override { return "walkthrough_measured"; }
   static std::vector<std::string> columns() {
     return {"t",       "phase",    "tcp_x", "tcp_y", "tcp_z", "speed",
-            "guiding", "enabling", "ft_fx", "ft_fy", "ft_fz"};
+            "guiding", "enabling", "ft_fx", "ft_fy", "ft_fz", "supervisor_mode"};
   }
 
   void update(runtime::Cycle& c) noexcept override {
@@ -82,8 +85,11 @@ class MeasuredWalkthrough : public runtime::Stage {
                         m.enabling ? 1.0 : 0.0,
                         m.ft.force.x(),
                         m.ft.force.y(),
-                        m.ft.force.z()};
+                        m.ft.force.z(),
+                        static_cast<double>(supervisor_.mode())};
     log_.add_row(v, std::size(v));
+    if (supervisor_.mode() != runtime::SupervisorMode::ok) ++held_periods_;
+    supervisor_.require_enabling(w_.phase() == WalkthroughPhase::teach);
     periods_ = c.index + 1;
     if (w_.done()) done_.store(true, std::memory_order_release);
   }
@@ -96,13 +102,14 @@ class MeasuredWalkthrough : public runtime::Stage {
   const runtime::Recorder& log() const { return log_; }
   std::array<std::uint64_t, 16> fault_counts_{};
   double fatal_time_ = 0, teach_speed_ = 0, play_speed_ = 0;
-  std::int64_t periods_ = 0;
+  std::int64_t periods_ = 0, held_periods_ = 0;
   std::vector<Vec3> played_;
   std::vector<double> played_time_, played_tp_;
   Accumulator played_speed_;
 
  private:
   const WalkthroughStage& w_;
+  runtime::Supervisor& supervisor_;
   const model::Kinematics& kin_;
   double period_;
   runtime::Recorder log_;
@@ -145,11 +152,19 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
     runtime::WorkerLane& lane;
     ~LaneStop() { lane.stop(); }
   } lane_stop{lane};
-  wt_rsi::MeasuredWalkthrough measured(program, kin, period, rows);
+  // The supervisor holds the command on a driver fault (NaN, stale stamps, a run of late
+  // packets, the e-stop) and, while teaching, without the enabling switch; it limits every
+  // q_set step to the robot's joint speeds.
+  runtime::SupervisorParams sp = s.runtime.supervisor;
+  sp.velocity_limit = robot.velocity_limits();
+  runtime::Supervisor supervisor(sp);
+  wt_rsi::MeasuredWalkthrough measured(program, supervisor, kin, period, rows);
   runtime::Pipeline pipeline;
   for (runtime::Stage* st : o.stages_before) pipeline.add(*st);
+  pipeline.add(supervisor);
   pipeline.add(program);
   pipeline.add(measured);
+  pipeline.add(supervisor.output_stage());
   for (runtime::Stage* st : o.stages_after) pipeline.add(*st);
   runtime::RealtimeExecutorParams ep = s.runtime.executor;
   // The controller enforces the answer deadline itself (its late limit); by default our
@@ -216,6 +231,12 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
       {"rsi_malformed", "RSI: malformed datagrams",
        static_cast<double>(k.malformed + k.wrong_joint_count), ""},
       {"overruns", "executor overruns", static_cast<double>(executor.overruns()), ""},
+      {"supervisor_held_periods", "periods the supervisor held the command (no switch while teaching, faults)",
+       static_cast<double>(measured.held_periods_), ""},
+      {"supervisor_late_reads", "late or lost packets with fresh data, used",
+       static_cast<double>(supervisor.late_or_lost_reads()), ""},
+      {"events", "runtime events (faults start/clear, resumes, overruns)",
+       static_cast<double>(executor.events().size()), ""},
       {"run_time_s", "run time (periods x period)", run_time, "s"},
       {"wall_time_s", "wall-clock time", wall_s, "s"},
   };
@@ -233,14 +254,15 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
 
   r.folder = start_run_folder(o, s);
   measured.log().write_csv(r.folder / "signals.csv");
+  executor.events().write_csv(r.folder / "events.csv");
   program.taught().save(r.folder / "taught_path.csv");
   write_summary(r);
   write_run_report(
       r,
       s.description + "\n\nThrough KUKA RSI at " + fmt::format("{:g}", 1e3 * period) +
           " ms: the metrics are from the measured joints (no ground truth on this side).",
-      "Files: taught_path.csv (the recorded path), signals.csv (measured), config.yaml, "
-      "summary.json.",
+      "Files: taught_path.csv (the recorded path), signals.csv (measured; supervisor_mode 0 ok, 1 "
+      "holding, 2 stopped), events.csv (faults, resumes, overruns), config.yaml, summary.json.",
       {});
   return r;
 }

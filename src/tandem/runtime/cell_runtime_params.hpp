@@ -9,6 +9,7 @@
 ///     seed: 1
 ///     runtime:
 ///       executor: {watchdog_margin: 0, lock_memory: true, fifo_priority: 80}
+///       supervisor: {late_reads_to_fault: 3}
 ///       rsi: {port: 49152, period: 0.004, timeout: 0.1}
 ///       fake_rsi: {latency: 0.001, jitter: 0.0005, loss: 0, late_limit: 10, holdon: 1}
 
@@ -18,6 +19,7 @@
 #include "tandem/runtime/realtime_executor.hpp"
 #include "tandem/runtime/rsi_driver.hpp"
 #include "tandem/runtime/rsi_fake_controller.hpp"
+#include "tandem/runtime/supervisor.hpp"
 
 namespace tandem::runtime {
 
@@ -25,12 +27,14 @@ struct CellRuntimeParams {
   /// watchdog_margin 0 on an RSI run: the RSI timeout (the controller enforces the answer
   /// deadline itself, with its late limit).
   RealtimeExecutorParams executor;
+  SupervisorParams supervisor;  ///< velocity_limit: the robot model's
   RsiDriverParams rsi;
   RsiFakeControllerParams fake_rsi;
 
   template <class V>
   void visit(V& v) {
     v.section("executor", executor);
+    v.section("supervisor", supervisor);
     v.section("rsi", rsi);
     v.section("fake_rsi", fake_rsi);
   }

@@ -1,6 +1,10 @@
 #include "tandem/runtime/event_log.hpp"
 
 #include <cstring>
+#include <fstream>
+#include <stdexcept>
+
+#include <fmt/format.h>
 
 namespace tandem::runtime {
 
@@ -15,6 +19,15 @@ std::size_t EventLog::count(const char* kind) const noexcept {
   std::size_t n = 0;
   for (std::size_t i = 0; i < size_; ++i) n += std::strcmp(events_[i].kind, kind) == 0;
   return n;
+}
+
+void EventLog::write_csv(const std::filesystem::path& path) const {
+  std::ofstream out(path);
+  out << "time,kind,detail,value\n";
+  for (std::size_t i = 0; i < size_; ++i)
+    out << fmt::format("{:.6f},{},{},{}\n", events_[i].time, events_[i].kind, events_[i].detail, events_[i].value);
+  if (dropped() > 0) out << fmt::format(",dropped,,{}\n", dropped());
+  if (!out) throw std::runtime_error("cannot write " + path.string());
 }
 
 }  // namespace tandem::runtime

@@ -6,6 +6,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <vector>
 
 namespace tandem::runtime {
@@ -30,6 +31,9 @@ class EventLog {
   /// Stored events of this kind.
   std::size_t count(const char* kind) const noexcept;
   void clear() noexcept { size_ = 0, total_ = 0; }
+  /// events.csv of a run folder: time (s), kind, detail, value; the events added but not stored
+  /// are counted in a last "dropped" row. Not real-time; std::runtime_error naming the path.
+  void write_csv(const std::filesystem::path& path) const;
 
  private:
   std::vector<Event> events_;

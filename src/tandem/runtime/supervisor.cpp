@@ -88,9 +88,11 @@ void Supervisor::update(Cycle& c) noexcept {
       f |= bit(DriverFault::stale_stamp);
     else
       last_stamp_ns_ = m->stamp_ns, have_stamp_ = true;
-    if (!m->enabling) f |= bit(DriverFault::enabling_released);
+    if (!m->enabling && enabling_required_) f |= bit(DriverFault::enabling_released);
     measured_faults_ = f;
   }
+  const bool was_released = switch_released_;
+  if (read_ok) switch_released_ = !m->enabling;
 
   const std::uint32_t before = active_;
   active_ = driver_faults_ | measured_faults_;
@@ -100,10 +102,20 @@ void Supervisor::update(Cycle& c) noexcept {
   // gives it (a switch held through a fault is not a decision of the operator's).
   const std::uint32_t enabling = bit(DriverFault::enabling_released);
   if (active_ != 0) must_reenable_ = true;
-  const bool pressed = (before & enabling) && !(active_ & enabling);
+  // Guiding: the release was a fault that has now cleared. Autonomous: the switch itself.
+  const bool pressed = enabling_required_ ? (before & enabling) && !(active_ & enabling)
+                                          : was_released && !switch_released_;
   if (must_reenable_ && pressed && active_ == 0) {
     must_reenable_ = false;
     if (c.events != nullptr) c.events->add(c.time, "supervisor_resume", "re-enabled");
+  }
+  // The start of autonomous motion is the operator's command: refused while a fault is active.
+  if (start_requested_) {
+    start_requested_ = false;
+    if (must_reenable_ && active_ == 0) {
+      must_reenable_ = false;
+      if (c.events != nullptr) c.events->add(c.time, "supervisor_resume", "autonomous_start");
+    }
   }
 
   if (!initialised_ && read_ok && !(active_ & bit(DriverFault::invalid_value))) {

@@ -19,6 +19,11 @@
 ///   - resume: only after every fault has cleared AND the operator has re-enabled: a press of
 ///     the enabling switch (released -> pressed) while no other fault is active. A switch held
 ///     through the fault does not resume the robot.
+///   - autonomous motion (require_enabling(false): a playback, an approach) needs no enabling
+///     switch (it is the hand-guiding device's), so its release is no fault; the switch to
+///     autonomous is the operator's start command, which clears a pending re-enable if nothing
+///     else is wrong in the next period ("supervisor_resume", "autonomous_start"). A fault during
+///     autonomous motion still holds the robot until a press of the switch with no fault.
 /// Its companion output_stage(), added last to the pipeline, enforces the mode on whatever the
 /// later stages wrote: while not ok it writes the held command back; in every mode q_set moves
 /// at most velocity_limit x period per joint and period (so resuming never jumps) and a NaN
@@ -26,6 +31,7 @@
 
 #include <cstdint>
 
+#include "tandem/core/config.hpp"
 #include "tandem/runtime/stage.hpp"
 
 namespace tandem::runtime {
@@ -43,6 +49,12 @@ struct SupervisorParams {
   JointVec velocity_limit;
   /// Lost/late reads with fresh data in a row tolerated; the next one faults (>= 1).
   int late_reads_to_fault = 3;
+
+  /// The keys a scenario sets in `cell.runtime.supervisor` (the limits are the robot model's).
+  template <class V>
+  void visit(V& v) {
+    v("late_reads_to_fault", late_reads_to_fault, Range::closed(1, 1000), "reads");
+  }
 };
 
 class Supervisor final : public Stage {
@@ -62,6 +74,15 @@ class Supervisor final : public Stage {
   std::int64_t periods_not_ok() const noexcept { return periods_not_ok_; }
   /// Reads that were lost or late but carried fresh data, since construction.
   std::int64_t late_or_lost_reads() const noexcept { return late_reads_; }
+
+  /// True (the default): the enabling switch must be held (hand guiding). False: autonomous
+  /// motion; turning it off is a start command (see the file comment). Real-time safe; call it
+  /// from a stage or between periods, on the executor's thread.
+  void require_enabling(bool required) noexcept {
+    if (enabling_required_ && !required) start_requested_ = true;
+    enabling_required_ = required;
+  }
+  bool enabling_required() const noexcept { return enabling_required_; }
 
   /// The stage to add last to the same pipeline (see the file comment).
   Stage& output_stage() noexcept { return output_; }
@@ -96,6 +117,9 @@ class Supervisor final : public Stage {
   int late_in_row_ = 0;       // lost/late reads with fresh data in a row
   std::int64_t late_reads_ = 0;
   bool must_reenable_ = false;
+  bool enabling_required_ = true;
+  bool start_requested_ = false;
+  bool switch_released_ = false;  // the switch's last known state, whatever the policy
   JointVec held_;  // rad: the last good command
   JointVec sent_;  // rad: the q_set that left the pipeline last period
   std::int64_t periods_not_ok_ = 0;

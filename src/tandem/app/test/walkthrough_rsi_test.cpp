@@ -79,6 +79,7 @@ TEST(WalkthroughRsi, TaughtAndPlayedBackThroughRsiMatchesTheInProcessRun) {
   try {
     RunOptions o = options("tandem_walkthrough_rsi", port);
     s.runtime.rsi.timeout = 0.5;
+    s.runtime.supervisor.late_reads_to_fault = 25;  // the same stalls: 0.1 s of late packets
     rsi = run_walkthrough_rsi(s, o);
   } catch (const std::exception& e) {
     robot.controller().request_stop();

@@ -50,7 +50,8 @@ struct CellRun {
 
 // The real executor, stepped by hand (no thread, no sleep): FakeDriver -> supervisor, sine,
 // supervisor output -> FakeDriver.
-CellRun run_cell(std::vector<FakeFaultWindow> script, int periods) {
+// autonomous_from >= 0: require_enabling(false) from that period on (a playback's start).
+CellRun run_cell(std::vector<FakeFaultWindow> script, int periods, int autonomous_from = -1) {
   FakeDriverParams dp;
   dp.dof = kDof;
   dp.period = kPeriod;
@@ -70,6 +71,7 @@ CellRun run_cell(std::vector<FakeFaultWindow> script, int periods) {
   exec.reset(JointVec::Zero(kDof));
   CellRun r;
   for (int k = 0; k < periods; ++k) {
+    supervisor.require_enabling(autonomous_from < 0 || k < autonomous_from);
     exec.run_one_period();
     r.mode.push_back(supervisor.mode());
     r.q_set.push_back(driver.last_command().q_set);
@@ -147,6 +149,38 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<FaultCase>& i) {
       return std::string(to_string(i.param.injected));
     });
+
+// Teaching ends, the operator lets go (a fault while guiding), the program starts its
+// playback: the start resumes the robot, with the switch still released.
+TEST(Supervisor, AutonomousStartResumesWithoutTheSwitch) {
+  const CellRun r = run_cell({{FakeFault::enabling_released, 300, 900}}, 900, 400);
+  for (int k = 300; k < 400; ++k) ASSERT_EQ(r.mode[k], SupervisorMode::holding) << k;
+  for (int k = 400; k < 900; ++k) ASSERT_EQ(r.mode[k], SupervisorMode::ok) << k;
+  EXPECT_EQ(count_events(r.events, "supervisor_resume", "autonomous_start"), 1u);
+  EXPECT_EQ(count_events(r.events, "fault_clear", "enabling_released"), 1u);
+  EXPECT_LE(r.max_step, kVelocityLimit * kPeriod * (1 + 1e-12));  // walks back, no jump
+}
+
+// A fault during autonomous motion holds it; the fault's end alone does not resume, a press
+// of the switch (released -> pressed) with no fault does.
+TEST(Supervisor, AFaultDuringAutonomousMotionNeedsAPress) {
+  const CellRun r = run_cell({{FakeFault::nan_q, 500, 550},
+                              {FakeFault::enabling_released, 600, 620}},
+                             900, 400);
+  for (int k = 400; k < 500; ++k) ASSERT_EQ(r.mode[k], SupervisorMode::ok) << k;
+  for (int k = 500; k < 620; ++k) ASSERT_EQ(r.mode[k], SupervisorMode::holding) << k;
+  for (int k = 620; k < 900; ++k) ASSERT_EQ(r.mode[k], SupervisorMode::ok) << k;
+  EXPECT_EQ(count_events(r.events, "supervisor_resume", "re-enabled"), 1u);
+  EXPECT_EQ(r.q_set[619], r.q_set[499]);
+}
+
+// The start command is refused while a fault is active: the robot stays held after the fault
+// clears, until a press.
+TEST(Supervisor, AnAutonomousStartDuringAFaultIsRefused) {
+  const CellRun r = run_cell({{FakeFault::nan_q, 380, 450}}, 900, 400);
+  for (int k = 380; k < 900; ++k) ASSERT_EQ(r.mode[k], SupervisorMode::holding) << k;
+  EXPECT_EQ(r.events.count("supervisor_resume"), 0u);
+}
 
 TEST(Supervisor, DoesNotResumeWithoutAReEnable) {
   const CellRun r = run_cell({{FakeFault::nan_q, 100, 150}}, 400);
