@@ -105,12 +105,17 @@ SafetyFilter::SafetyFilter(const SafetyFilterParams& p, const model::Kinematics&
   reset(robot.home.size() == dof_ ? robot.home : JointVec(JointVec::Zero(dof_)));
 }
 
-void SafetyFilter::reset(const JointVec& q) {
+void SafetyFilter::reset(const JointVec& q) { reset(q, JointVec::Zero(q.size())); }
+
+void SafetyFilter::reset(const JointVec& q, const JointVec& qd) {
   if (q.size() != dof_ || !q.allFinite())
     throw ConfigError("SafetyFilter", "reset.q", "size " + std::to_string(q.size()),
                       std::to_string(dof_) + " finite joint positions");
+  if (qd.size() != dof_ || !qd.allFinite())
+    throw ConfigError("SafetyFilter", "reset.qd", "size " + std::to_string(qd.size()),
+                      std::to_string(dof_) + " finite joint velocities");
   last_q_ = q;
-  last_qd_.setZero(dof_);
+  last_qd_ = qd;
   consecutive_infeasible_ = 0;
   qp_.reset();
 }

@@ -161,6 +161,10 @@ class SafetyFilter {
 
   /// Sets the command state (q at rest) and forgets the QP's warm start and the fallback.
   void reset(const JointVec& q);
+  /// The same from a moving state (rad, rad/s): the filter taking over a robot in motion (e.g.
+  /// at the end of hand guiding). A stop or fallback right after it then brakes from qd
+  /// instead of commanding rest at once. ConfigError for a wrong size or a non-finite value.
+  void reset(const JointVec& q, const JointVec& qd);
 
   /// One cycle (see the file comment). Real-time safe: no allocation, bounded time.
   Status update(const SafetyFilterInput& in, SafetyFilterOutput& out) noexcept;

@@ -571,6 +571,40 @@ TEST_F(SafetyFilterTest, UnknownHumanOrBadInputStopsAlongThePath) {
   EXPECT_TRUE(out.q_cmd.allFinite());
 }
 
+// Taking over a moving robot (e.g. at the end of hand guiding): reset(q, q̇). A NaN state in the
+// first period then brakes along the path from that q̇, at the stop deceleration; after reset(q)
+// the same period commands rest at once (the velocity step a moving arm must not get).
+TEST_F(SafetyFilterTest, ResetFromAMovingStateBrakesFromItsVelocity) {
+  SafetyFilterParams p;
+  JointVec qd(6);
+  qd << 0.5, -0.3, 0.2, 0.1, 0.0, -0.4;
+  const model::HumanBody far = far_person();
+  SafetyFilterInput bad;
+  bad.q = robot_.home;
+  bad.q[1] = kNaN;
+  bad.qd = qd;
+  bad.human = &far;
+  SafetyFilterOutput out;
+
+  SafetyFilter moving(p, kin_);
+  moving.reset(robot_.home, qd);
+  ASSERT_EQ(moving.update(bad, out), Status::invalid_input);
+  const double scale = 1.0 - p.period * p.stop_deceleration / 0.5;
+  EXPECT_LT((out.qd_cmd - scale * qd).norm(), 1e-12);
+  EXPECT_LT((out.q_cmd - (robot_.home + 0.5 * (qd + out.qd_cmd) * p.period)).norm(), 1e-14);
+
+  SafetyFilter rest(p, kin_);
+  rest.reset(robot_.home);
+  ASSERT_EQ(rest.update(bad, out), Status::invalid_input);
+  EXPECT_EQ(out.qd_cmd.norm(), 0.0);
+  EXPECT_EQ(out.q_cmd, robot_.home);
+
+  JointVec wrong = qd;
+  wrong[3] = kNaN;
+  EXPECT_THROW(moving.reset(robot_.home, wrong), ConfigError);
+  EXPECT_THROW(moving.reset(robot_.home, JointVec::Zero(5)), ConfigError);
+}
+
 TEST_F(SafetyFilterTest, UpdateDoesNotAllocateInAnyMode) {
   SafetyFilterParams p;
   p.task_rows = 6;
