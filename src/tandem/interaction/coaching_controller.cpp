@@ -58,8 +58,9 @@ Status CoachingController::update(const CoachingInput& in, CoachingOutput& out) 
     note(fault);
     return hold(out, Status::fault);
   }
-  const CoachingAdmittanceInput ci{out.sensing.wrench_tcp_W, in.reference, in.on_retained_path,
-                                   in.dt};
+  // Without the enabling switch the hand is not guiding: no wrench reaches the admittance.
+  const Vec6 wrench = in.enabling ? Vec6(out.sensing.wrench_tcp_W) : Vec6::Zero();
+  const CoachingAdmittanceInput ci{wrench, in.reference, in.on_retained_path, in.dt};
   Status s = coaching_.update(ci, out.coaching);
   if (s == Status::invalid_input) return hold(out, s);  // a bad reference
 

@@ -40,6 +40,10 @@ struct CoachingInput {
   CoachingReference reference;    ///< x_d(t) of the TCP (world)
   bool on_retained_path = false;  ///< rejoining: the joined path has reached the retained path
   double dt = 0.001;              ///< s since the last call
+  /// The enabling switch (dead-man) of hand guiding, which coaching is: released, the hand's
+  /// wrench moves nothing (the robot keeps to its path; a correction under way ends as a
+  /// release and rejoins).
+  bool enabling = true;
 };
 
 struct CoachingOutput {

@@ -55,8 +55,8 @@ struct Rig {
     r.velocity[1] = 0.15 * dp;
     return r;
   }
-  Status step(double t, const Vec3& F_W, CoachingOutput& out, bool on_path = false) {
-    CoachingInput in{q, load(q, F_W, true), true, reference(t), on_path, 0.001};
+  Status step(double t, const Vec3& F_W, CoachingOutput& out, bool on_path = false, bool enabling = true) {
+    CoachingInput in{q, load(q, F_W, true), true, reference(t), on_path, 0.001, enabling};
     const Status s = cc->update(in, out);
     q = out.q_command;
     return s;
@@ -93,6 +93,30 @@ TEST(CoachingController, TracksTheReferenceThenYieldsToTheHand) {
   EXPECT_EQ(out.coaching.phase, CoachingPhase::rejoining);
   EXPECT_GT(out.coaching.tank.stiffness[0], 0.0);
   EXPECT_EQ(rig.cc->event_count(), 0u) << to_string(rig.cc->event(0).event) << " at " << rig.cc->event(0).time;
+}
+
+// Coaching is hand guiding: without the enabling switch the same 10 N push moves nothing; pressed,
+// it corrects; let go of the switch while still pushing, the correction ends as a release.
+TEST(CoachingController, WithoutTheEnablingSwitchTheHandMovesNothing) {
+  Rig rig;
+  CoachingOutput out;
+  for (int k = 1; k <= 1500; ++k) ASSERT_TRUE(usable(rig.step(k * 0.001, Vec3::Zero(), out)));
+  const double z0 = rig.truth->kinematics().fk(rig.q).position.z();
+  int k = 1500;
+  for (; k < 1800; ++k) ASSERT_TRUE(usable(rig.step(k * 0.001, {0, 0, 10}, out, false, false)));
+  EXPECT_EQ(out.coaching.phase, CoachingPhase::tracking);
+  EXPECT_LT(std::abs(rig.truth->kinematics().fk(rig.q).position.z() - z0), 5e-4);
+  for (; k < 2100; ++k) ASSERT_TRUE(usable(rig.step(k * 0.001, {0, 0, 10}, out)));
+  EXPECT_EQ(out.coaching.phase, CoachingPhase::correcting);
+  EXPECT_GT(rig.truth->kinematics().fk(rig.q).position.z() - z0, 0.06);
+  int released_at = -1;
+  for (; k < 2500; ++k) {
+    rig.step(k * 0.001, {0, 0, 10}, out, false, false);
+    if (out.coaching.events.released) released_at = k;
+  }
+  EXPECT_GT(released_at, 2100);
+  EXPECT_LT(released_at, 2100 + 300);
+  EXPECT_EQ(out.coaching.phase, CoachingPhase::rejoining);
 }
 
 TEST(CoachingController, FaultsHoldAndTheCycleDoesNotAllocate) {
