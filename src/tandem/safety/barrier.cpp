@@ -70,6 +70,16 @@ BarrierSet::BarrierSet(const BarrierSetParams& p, int robot_capsules, int dof)
   clearance_.assign(n, kInf);
   nearest_.assign(n, -1);
   min_clearance_ = kInf;
+  reset_part_safety_distances();
+}
+
+void BarrierSet::set_part_safety_distances(const std::array<double, model::kBodyParts>& d) noexcept {
+  for (std::size_t j = 0; j < d.size(); ++j)
+    part_distance_[j] = std::isfinite(d[j]) && d[j] >= 0.0 ? d[j] : kNoRow;
+}
+
+void BarrierSet::reset_part_safety_distances() noexcept {
+  part_distance_.fill(p_.barrier.safety_distance);
 }
 
 void BarrierSet::clear() noexcept {
@@ -114,6 +124,7 @@ Status BarrierSet::update(const RobotBody& robot, const model::HumanBody& human)
         clearance_[uk] = cd[uj].distance;
         nearest_[uk] = j;
       }
+      if (part_distance_[uj] < 0.0) continue;  // no row for this part: clearance only
       if (midpoint_) {
         // Eq. (6.8) with both radii: |x_c,i - x_hj| - r_c,i - r_hj.
         mid[uj] = model::closest_point_on_segment(rc.midpoint, part.capsule.a, part.capsule.b);
@@ -121,6 +132,8 @@ Status BarrierSet::update(const RobotBody& robot, const model::HumanBody& human)
       } else {
         measure[uj] = cd[uj].distance;
       }
+      // h: the nearest by its own margin (exactly the same order while every D_s is the default)
+      measure[uj] -= part_distance_[uj] - p_.barrier.safety_distance;
     }
     min_clearance_ = std::min(min_clearance_, clearance_[uk]);
     if (!p_.rows || rc.link < p_.first_link) continue;
@@ -167,7 +180,9 @@ Status BarrierSet::update(const RobotBody& robot, const model::HumanBody& human)
       }
       robot.point_jacobian(rc.link, pts.x_c, row.Jp);
       row.bias = robot.point_bias_acceleration(rc.link, pts.x_c);
-      row.value = evaluate_barrier(p_.barrier, pts);
+      BarrierParams bp = p_.barrier;
+      bp.safety_distance = part_distance_[ub];
+      row.value = evaluate_barrier(bp, pts);
       // Eq. (6.14)-(6.16): S = a_B J_p, bound = γ/B - b_B - a_B J̇_p q̇ (or the recovery row).
       row.S = row.Jp.transpose() * row.value.row_a;
       row.bound = row.value.row_rhs - row.value.row_a.dot(row.bias);

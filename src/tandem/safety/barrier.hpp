@@ -191,6 +191,19 @@ class BarrierSet {
   /// No rows, clearances +inf (no human).
   void clear() noexcept;
 
+  /// D_s per human part (m), in place of BarrierParams::safety_distance, for the next updates:
+  /// a hand-over lets the hand come to the gripper (a small D_s, or kNoRow: no row at all,
+  /// the part still in the clearances) while the head and torso keep theirs. A negative or
+  /// non-finite value is kNoRow. The rows go to the nearest parts by h (clearance − D_s).
+  /// Real-time safe.
+  static constexpr double kNoRow = -1.0;
+  void set_part_safety_distances(const std::array<double, model::kBodyParts>& d) noexcept;
+  /// Every part back to BarrierParams::safety_distance.
+  void reset_part_safety_distances() noexcept;
+  double part_safety_distance(int part) const noexcept {
+    return part_distance_[static_cast<std::size_t>(part)];
+  }
+
   int rows() const noexcept { return rows_; }
   const BarrierRow& row(int k) const noexcept { return rows_buf_[static_cast<std::size_t>(k)]; }
   /// Smallest capsule-capsule surface distance of robot capsule k to any usable human capsule
@@ -210,6 +223,7 @@ class BarrierSet {
   int rows_ = 0;
   double min_clearance_ = 0.0;
   std::vector<BarrierRow> rows_buf_;
+  std::array<double, model::kBodyParts> part_distance_{};  // m; kNoRow: no row
   std::vector<double> clearance_;
   std::vector<int> nearest_;
 };

@@ -171,6 +171,12 @@ class SafetyFilter {
 
   const RobotBody& robot_body() const noexcept { return body_; }
   const BarrierSet& barriers() const noexcept { return barriers_; }
+  /// D_s per human part for the next cycles (BarrierSet::set_part_safety_distances; e.g. a
+  /// hand-over). Real-time safe.
+  void set_part_safety_distances(const std::array<double, model::kBodyParts>& d) noexcept {
+    barriers_.set_part_safety_distances(d);
+  }
+  void reset_part_safety_distances() noexcept { barriers_.reset_part_safety_distances(); }
   const SafetyFilterParams& params() const noexcept { return p_; }
   /// Per-joint α_j and β_j in force (rad/s², rad/s).
   const JointVec& acceleration_bounds() const noexcept { return alpha_; }

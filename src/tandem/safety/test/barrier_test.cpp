@@ -302,6 +302,51 @@ TEST_F(BarrierSetTest, NearestHumanCapsuleIsTheBruteForceMinimum) {
   }
 }
 
+// D_s per part (a hand-over): each link's row goes to the part of smallest h = clearance − D_s
+// of that part, h uses it, and a part without a row still counts in the clearances.
+TEST_F(BarrierSetTest, PerPartSafetyDistancesChooseAndShapeTheRows) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(0.0, 0.2);
+  BarrierSetParams p;
+  BarrierSet set(p, body_.size(), 6);
+  const int hand = static_cast<int>(model::BodyPart::hand_left);
+  int rows_on_a_changed_part = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    std::array<double, model::kBodyParts> d{};
+    for (auto& x : d) x = u(rng);
+    d[static_cast<std::size_t>(hand)] = trial % 2 ? BarrierSet::kNoRow : 0.0;
+    set.set_part_safety_distances(d);
+    JointVec q = robot_.home;
+    q += JointVec(rand3(rng, 0.6).replicate<2, 1>());
+    body_.update(q, JointVec::Zero(6));
+    const model::HumanBody h = person(0.0, arm_near(Vec3(0.3, 0.2, 0.4), rng));
+    ASSERT_EQ(set.update(body_, h), Status::ok);
+    for (int k = 0; k < body_.size(); ++k) {
+      double best_h = 1e300, best_d = 1e300;
+      int best_j = -1;
+      for (int j = 0; j < model::kBodyParts; ++j) {
+        const double dist = model::capsule_distance(body_.capsule(k).capsule, h.parts[static_cast<std::size_t>(j)].capsule).distance;
+        best_d = std::min(best_d, dist);
+        if (trial % 2 && j == hand) continue;  // no row for the hand
+        if (dist - d[static_cast<std::size_t>(j)] < best_h) best_h = dist - d[static_cast<std::size_t>(j)], best_j = j;
+      }
+      const BarrierRow& row = set.row(k);
+      EXPECT_EQ(row.human_part, best_j) << trial << " " << k;
+      EXPECT_NEAR(row.value.h, best_h, 1e-12);
+      EXPECT_NEAR(set.clearance(k), best_d, 1e-12);  // the hand included, row or not
+      rows_on_a_changed_part += d[static_cast<std::size_t>(best_j)] != p.barrier.safety_distance;
+    }
+  }
+  EXPECT_GT(rows_on_a_changed_part, 0);
+  // Back to the default: every part at BarrierParams::safety_distance; bad values are "no row".
+  set.reset_part_safety_distances();
+  for (int j = 0; j < model::kBodyParts; ++j) EXPECT_EQ(set.part_safety_distance(j), p.barrier.safety_distance);
+  std::array<double, model::kBodyParts> bad{};
+  bad.fill(std::numeric_limits<double>::quiet_NaN());
+  set.set_part_safety_distances(bad);
+  EXPECT_EQ(set.part_safety_distance(0), BarrierSet::kNoRow);
+}
+
 TEST_F(BarrierSetTest, RowDerivativesMatchFiniteDifferencesAlongJointAndHumanTrajectories) {
   // Robot on q(t) = q0 + qd0 t + ½ qdd t², the forearm and hand moving: for the material
   // points of each row (x_c fixed on its link, x_h at its parameter on the human capsule),
