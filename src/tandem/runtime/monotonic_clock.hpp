@@ -24,4 +24,12 @@ inline void sleep_until_ns(std::int64_t t_ns) noexcept {
   }
 }
 
+/// Work that ended at end_ns, after its next deadline next_ns on a grid of period_ns: how many
+/// deadlines of the grid it passed (next_ns included). A loop that skips them goes on at
+/// next_ns + passed x period_ns, the first deadline still ahead.
+inline std::int64_t deadlines_passed(std::int64_t next_ns, std::int64_t end_ns,
+                                     std::int64_t period_ns) noexcept {
+  return (end_ns - next_ns) / period_ns + 1;
+}
+
 }  // namespace tandem::runtime

@@ -1,7 +1,5 @@
 #include "tandem/runtime/realtime_executor.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <sys/mman.h>
 
 #include <algorithm>
@@ -9,25 +7,15 @@
 #include <cmath>
 #include <cstring>
 #include <ctime>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "tandem/core/config.hpp"
 #include "tandem/runtime/monotonic_clock.hpp"
+#include "tandem/runtime/rt_thread.hpp"
 
 namespace tandem::runtime {
-
-namespace {
-
-// Touch a stack's worth of pages now, so the loop takes no page fault growing its stack.
-void prefault_stack() noexcept {
-  constexpr std::size_t kBytes = 64 * 1024;
-  unsigned char buf[kBytes];
-  for (std::size_t i = 0; i < kBytes; i += 4096) buf[i] = 0;
-  __asm__ __volatile__("" : : "r"(buf) : "memory");  // the writes must happen
-}
-
-}  // namespace
 
 RealtimeExecutor::RealtimeExecutor(RobotDriver& driver, Pipeline& pipeline,
                                    const RealtimeExecutorParams& p)
@@ -54,14 +42,55 @@ RealtimeExecutor::RealtimeExecutor(RobotDriver& driver, Pipeline& pipeline,
 
 RealtimeExecutor::~RealtimeExecutor() { stop(); }
 
+std::size_t RealtimeExecutor::add_rate_group(Pipeline& pipeline, const RateGroupParams& p) {
+  if (running()) throw std::logic_error("RealtimeExecutor::add_rate_group while running");
+  const RateSchedule schedule = rate_schedule(period_s_, p);
+  const std::string file = std::string("RateGroupParams (") + p.name + ")";
+  // Below the loop's priority, so the 1 kHz loop always preempts a group.
+  int priority = p.fifo_priority;
+  if (priority < -1)
+    throw ConfigError(file, "fifo_priority", std::to_string(priority), "-1 (default), 0 or 1..98");
+  if (priority == -1) priority = p_.fifo_priority > 1 ? std::max(1, p_.fifo_priority - 10) : 0;
+  if (priority > 0 && priority >= p_.fifo_priority)
+    throw ConfigError(file, "fifo_priority", std::to_string(priority),
+                      p_.fifo_priority > 0
+                          ? "0 (do not ask) or 1.." + std::to_string(p_.fifo_priority - 1) +
+                                " (below the loop's " + std::to_string(p_.fifo_priority) + ")"
+                          : "0: the loop does not ask for SCHED_FIFO, and a SCHED_FIFO group "
+                            "would preempt it");
+  groups_.push_back(std::make_unique<RateGroupThread>(pipeline, p, schedule, period_s_, priority));
+  return groups_.size() - 1;
+}
+
+std::size_t RealtimeExecutor::add_recorder(Recorder& recorder, const std::filesystem::path& csv,
+                                           double interval) {
+  if (running()) throw std::logic_error("RealtimeExecutor::add_recorder while running");
+  recorders_.push_back(RecorderTap{std::make_unique<RecorderWriter>(recorder, csv, interval)});
+  return recorders_.size() - 1;
+}
+
 void RealtimeExecutor::start(const JointVec& q_expected) {
   if (running()) return;
-  reset(q_expected);
+  try {
+    for (RecorderTap& r : recorders_) {  // the files first: a path that cannot be written throws
+      r.writer->start();
+      r.dropped_at_start = r.writer->recorder().dropped();
+      r.drop_logged = false;
+    }
+    reset(q_expected);
+  } catch (...) {
+    for (RecorderTap& r : recorders_) r.writer->stop();
+    throw;
+  }
   stop_requested_ = false;
   ready_ = false;
   running_ = true;
   thread_ = std::thread([this] { loop(); });
   while (!ready_.load(std::memory_order_acquire)) std::this_thread::yield();
+  // The groups' deadlines on the loop's grid (driver pacing has none: one from now).
+  const std::int64_t grid =
+      pacing_ == Pacing::clock ? first_deadline_ns() : monotonic_now_ns() + period_ns_;
+  for (auto& g : groups_) g->start(grid);
 }
 
 void RealtimeExecutor::reset(const JointVec& q_expected) {
@@ -83,10 +112,13 @@ void RealtimeExecutor::reset(const JointVec& q_expected) {
 void RealtimeExecutor::stop() {
   if (!thread_.joinable()) return;
   stop_requested_.store(true, std::memory_order_release);
+  for (auto& g : groups_) g->request_stop();
   thread_.join();
+  for (auto& g : groups_) g->stop();  // each within one of its periods
   if (setup_.memory_locked) munlockall();
   driver_.stop();
   running_.store(false, std::memory_order_release);
+  for (RecorderTap& r : recorders_) r.writer->stop();  // the loops have ended: the rest
 }
 
 void RealtimeExecutor::apply_privileges() noexcept {
@@ -97,9 +129,7 @@ void RealtimeExecutor::apply_privileges() noexcept {
       setup_.mlock_errno = errno;
   }
   if (p_.fifo_priority > 0) {
-    sched_param sp{};
-    sp.sched_priority = p_.fifo_priority;
-    const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    const int rc = request_fifo(p_.fifo_priority);
     if (rc == 0) {
       setup_.fifo = true;
       setup_.fifo_priority = p_.fifo_priority;
@@ -134,6 +164,17 @@ std::string RealtimeExecutor::setup_message() const {
         "/etc/security/limits.conf, then log in again) or give the binary CAP_SYS_NICE "
         "(`sudo setcap cap_sys_nice,cap_ipc_lock+ep tandem`).\n",
         p_.fifo_priority, std::strerror(setup_.fifo_errno), p_.fifo_priority);
+  for (const auto& g : groups_) {
+    const std::string group = fmt::format("rate group {} (every {} periods, {:.4g} Hz)", g->name(),
+                                          g->schedule().divisor, 1.0 / g->period());
+    if (g->fifo_priority_asked() == 0)
+      m += group + ": normal scheduling (SCHED_FIFO not asked for).\n";
+    else if (g->fifo())
+      m += fmt::format("{}: SCHED_FIFO priority {}.\n", group, g->fifo_priority_asked());
+    else
+      m += fmt::format("{}: SCHED_FIFO priority {} refused: {}; normal priority.\n", group,
+                       g->fifo_priority_asked(), std::strerror(g->fifo_errno()));
+  }
   return m;
 }
 
@@ -168,6 +209,16 @@ void RealtimeExecutor::run_one_period() noexcept {
     command_.q_set = held_q_;
   }
   driver_.write(command_);
+  for (RecorderTap& r : recorders_) {
+    // The writer fell behind and a stage's row found the ring full: once a run (the count
+    // says the rest).
+    const std::uint64_t dropped = r.writer->recorder().dropped() - r.dropped_at_start;
+    if (dropped > 0 && !r.drop_logged) {
+      events_.add(c.time, "recorder_drop", "ring full: the writer fell behind",
+                  static_cast<double>(dropped));
+      r.drop_logged = true;
+    }
+  }
   ++index_;
   periods_.fetch_add(1, std::memory_order_relaxed);
 }
@@ -175,11 +226,13 @@ void RealtimeExecutor::run_one_period() noexcept {
 void RealtimeExecutor::loop() noexcept {
   apply_privileges();
   prefault_stack();
+  // The deadline grid is set before start() returns, so the rate groups align with it.
+  const std::int64_t first = monotonic_now_ns() + period_ns_;
+  if (pacing_ == Pacing::clock) first_deadline_ns_.store(first, std::memory_order_release);
   ready_.store(true, std::memory_order_release);
 
   if (pacing_ == Pacing::clock) {
-    std::int64_t deadline = monotonic_now_ns() + period_ns_;
-    first_deadline_ns_.store(deadline, std::memory_order_release);
+    std::int64_t deadline = first;
     while (!stop_requested_.load(std::memory_order_acquire)) {
       sleep_until_ns(deadline);
       const std::int64_t late = monotonic_now_ns() - deadline;
@@ -192,7 +245,7 @@ void RealtimeExecutor::loop() noexcept {
         // Work ended after the next deadline: one overrun; skip to the first deadline still
         // ahead, counting each deadline passed once.
         const std::int64_t over = end - next;
-        const std::int64_t skipped = over / period_ns_ + 1;
+        const std::int64_t skipped = deadlines_passed(next, end, period_ns_);
         overruns_.fetch_add(1, std::memory_order_relaxed);
         missed_.fetch_add(static_cast<std::uint64_t>(skipped), std::memory_order_relaxed);
         events_.add(static_cast<double>(index_ - 1) * period_s_, "overrun", "",

@@ -22,14 +22,29 @@
 /// The loop allocates nothing, throws nothing and takes no lock; run_one_period() is the work of
 /// one period without the sleep, for benchmarks and single-threaded tests. Times: s in the
 /// parameters and results, ns on the clock.
+///
+/// Rate groups (add_rate_group): each slower Pipeline runs on a RateGroupThread of its own,
+/// started after the loop thread and stopped with it, clock-paced on the loop's deadline grid
+/// (run j due in base period phase + j x divisor; under driver pacing the grid starts at
+/// start()), at a SCHED_FIFO priority below the loop's. Values cross between the threads only
+/// through Latest<T>, events through SpscRing<T>; the loop never waits for a group.
+///
+/// Recording (add_recorder): a RecorderWriter thread (normal priority) drains the Recorder into
+/// the run's CSV while the loop runs; a full ring drops rows, counted, and the first drop of a
+/// run logs one "recorder_drop" event (value: rows dropped so far).
 
 #include <atomic>
 #include <cstdint>
+#include <filesystem>
+#include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tandem/runtime/event_log.hpp"
 #include "tandem/runtime/jitter_histogram.hpp"
+#include "tandem/runtime/rate_group_thread.hpp"
+#include "tandem/runtime/recorder_writer.hpp"
 #include "tandem/runtime/robot_driver.hpp"
 #include "tandem/runtime/stage.hpp"
 
@@ -63,13 +78,31 @@ class RealtimeExecutor {
   RealtimeExecutor(const RealtimeExecutor&) = delete;
   RealtimeExecutor& operator=(const RealtimeExecutor&) = delete;
 
-  /// Starts the driver (driver.start(q_expected); may throw) and the loop thread, and returns
-  /// once the thread has applied its privileges. Not real-time.
+  /// Adds a rate group on a thread of its own (the pipeline is not owned and must outlive the
+  /// executor). Its divisor and phase are resolved against period() (rate_group.hpp);
+  /// p.fifo_priority must be below the loop's (ConfigError otherwise, or for a bad schedule).
+  /// Not while running (std::logic_error). Returns the group's index.
+  std::size_t add_rate_group(Pipeline& pipeline, const RateGroupParams& p);
+  std::size_t rate_groups() const noexcept { return groups_.size(); }
+  const RateGroupThread& rate_group(std::size_t k) const noexcept { return *groups_[k]; }
+
+  /// Drains `recorder` (written by stages of this executor; not owned) into `csv` every
+  /// `interval` s while running: start() creates the file (std::runtime_error if it cannot),
+  /// stop() writes the rows left after the loops have ended. Not while running
+  /// (std::logic_error). Returns the writer's index.
+  std::size_t add_recorder(Recorder& recorder, const std::filesystem::path& csv,
+                           double interval = 0.05);
+  const RecorderWriter& recorder_writer(std::size_t k) const noexcept { return *recorders_[k].writer; }
+
+  /// Starts the recorder writers, the driver (driver.start(q_expected); may throw), the loop
+  /// thread and the rate groups' threads, and returns once each thread has applied its
+  /// privileges. Not real-time.
   void start(const JointVec& q_expected);
   /// Starts the driver and resets the state and results without starting the thread: then
   /// run_one_period() steps the cell by hand (tests, benchmarks). start() calls it. Not RT.
   void reset(const JointVec& q_expected);
-  /// Asks the loop to end after the current period, joins it and stops the driver. Idempotent.
+  /// Asks the loop and the groups to end after their current period, joins them, stops the
+  /// driver, then the recorder writers (each drains what is left). Idempotent.
   void stop();
   bool running() const noexcept { return running_.load(std::memory_order_acquire); }
 
@@ -130,6 +163,14 @@ class RealtimeExecutor {
   std::atomic<bool> tripped_{false};
   std::atomic<std::uint64_t> periods_{0}, overruns_{0}, missed_{0};
   std::atomic<std::int64_t> first_deadline_ns_{0};
+
+  std::vector<std::unique_ptr<RateGroupThread>> groups_;
+  struct RecorderTap {
+    std::unique_ptr<RecorderWriter> writer;
+    std::uint64_t dropped_at_start = 0;  // the recorder's count when the run started
+    bool drop_logged = false;            // owned by the loop thread
+  };
+  std::vector<RecorderTap> recorders_;
 };
 
 }  // namespace tandem::runtime

@@ -11,12 +11,7 @@ namespace tandem::runtime {
 
 namespace {
 
-void write_header(std::ofstream& out, const std::vector<std::string>& channels) {
-  for (std::size_t i = 0; i < channels.size(); ++i) out << (i ? "," : "") << channels[i];
-  out << '\n';
-}
-
-void write_rows(std::ofstream& out, const Recorder& r, std::size_t from, std::size_t to) {
+void write_rows(std::ostream& out, const Recorder& r, std::size_t from, std::size_t to) {
   std::string line;
   for (std::size_t k = from; k < to; ++k) {
     line.clear();
@@ -39,12 +34,13 @@ Recorder::Recorder(std::vector<std::string> channels, std::size_t capacity)
 
 bool Recorder::new_row() noexcept {
   commit();  // the previous row is complete
-  if (rows_ >= capacity_) {
-    ++dropped_;
+  // Full: every slot holds a row the writer has not drained yet.
+  if (rows_ - drained_.load(std::memory_order_acquire) >= capacity_) {
+    dropped_.store(dropped_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     writing_ = false;
     return false;
   }
-  double* row = &data_[rows_ * width_];
+  double* row = &data_[slot(rows_)];
   for (std::size_t i = 0; i < width_; ++i) row[i] = std::numeric_limits<double>::quiet_NaN();
   ++rows_;
   writing_ = true;
@@ -63,7 +59,14 @@ std::size_t Recorder::channel(const std::string& name) const {
   throw std::out_of_range("Recorder: no channel " + name);
 }
 
+void Recorder::check_held(const char* what) const {
+  if (rows_ > capacity_)
+    throw std::logic_error(std::string("Recorder::") + what + ": " + std::to_string(rows_ - capacity_) +
+                           " rows were overwritten after draining; the drained CSV holds them");
+}
+
 std::vector<double> Recorder::values(const std::string& name) const {
+  check_held("values");
   const std::size_t c = channel(name);
   std::vector<double> out;
   out.reserve(rows_);
@@ -71,23 +74,38 @@ std::vector<double> Recorder::values(const std::string& name) const {
   return out;
 }
 
+void Recorder::write_header(std::ostream& out) const {
+  for (std::size_t i = 0; i < channels_.size(); ++i) out << (i ? "," : "") << channels_[i];
+  out << '\n';
+}
+
 void Recorder::write_csv(const std::filesystem::path& path) const {
+  check_held("write_csv");
   std::ofstream out(path);
   if (!out) throw std::runtime_error("cannot write " + path.string());
-  write_header(out, channels_);
+  write_header(out);
   write_rows(out, *this, 0, rows_);
   if (!out) throw std::runtime_error("error while writing " + path.string());
 }
 
 std::size_t Recorder::drain(const std::filesystem::path& path) {
-  std::ofstream out(path, drained_ == 0 ? std::ios::trunc : std::ios::app);
+  const bool first = drained() == 0;
+  std::ofstream out(path, first ? std::ios::trunc : std::ios::app);
   if (!out) throw std::runtime_error("cannot write " + path.string());
-  if (drained_ == 0) write_header(out, channels_);
-  const std::size_t to = committed(), n = to - drained_;
-  write_rows(out, *this, drained_, to);
+  if (first) write_header(out);
+  const std::size_t n = drain(out);
+  out.flush();
   if (!out) throw std::runtime_error("error while writing " + path.string());
-  drained_ = to;
   return n;
+}
+
+std::size_t Recorder::drain(std::ostream& out) {
+  const std::size_t from = drained(), to = committed();
+  write_rows(out, *this, from, to);
+  // Only rows the stream took are freed (a failed write keeps them; the loop drops instead).
+  if (!out) return 0;
+  drained_.store(to, std::memory_order_release);
+  return to - from;
 }
 
 }  // namespace tandem::runtime

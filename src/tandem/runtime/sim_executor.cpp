@@ -13,6 +13,11 @@ SimExecutor::SimExecutor(sim::Cell& cell, SimDriver& driver, Pipeline& pipeline,
 
 SimExecutor::~SimExecutor() { driver_.set_hook(nullptr); }
 
+std::size_t SimExecutor::add_rate_group(Pipeline& pipeline, const RateGroupParams& p) {
+  groups_.push_back(Group{&pipeline, rate_schedule(period_, p)});
+  return groups_.size() - 1;
+}
+
 void SimExecutor::start(const JointVec& q0) {
   driver_.start(q0);
   command_.q_set = q0;
@@ -49,8 +54,23 @@ void SimExecutor::on_period() noexcept {
                 to_string(wf != DriverFault::none ? wf : last_write_fault_));
     last_write_fault_ = wf;
   }
+  run_rate_groups(c.time);
   if (lane_) lane_->run_posted(index_);  // the worker's share, in lock-step (not the stages')
   ++index_;
+}
+
+void SimExecutor::run_rate_groups(double time) noexcept {
+  for (Group& g : groups_) {
+    if (!g.schedule.due(index_)) continue;
+    // The group's own count and period; no measurement or command: those are the base loop's,
+    // and under RealtimeExecutor another thread's (values cross through Latest<T>).
+    Cycle c;
+    c.index = g.runs++;
+    c.time = time;
+    c.period = g.schedule.period;
+    c.events = &events_;
+    g.pipeline->run(c);
+  }
 }
 
 SimRunStats SimExecutor::run(const SimRunLimits& l) {

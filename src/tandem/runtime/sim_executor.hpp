@@ -6,11 +6,20 @@
 ///
 /// Cycle::time is the cell's clock (MuJoCo's accumulated time, what the runners always used),
 /// not index x period, so that ported runners stay bit-identical.
+///
+/// Rate groups (add_rate_group) run in lock-step too: group k runs in the base periods where
+/// index % divisor == phase, after driver.write and before the lane's jobs (so a job a group
+/// posts runs in that period). After the base pipeline, because under RealtimeExecutor a
+/// group runs on its own thread while the base loop goes on: what a group publishes in
+/// period i is read by the base in period i + 1 at the earliest, in both executors, and the
+/// group reads what the base published in period i. Without groups a period is unchanged.
 
 #include <cstdint>
 #include <functional>
+#include <vector>
 
 #include "tandem/runtime/event_log.hpp"
+#include "tandem/runtime/rate_group.hpp"
 #include "tandem/runtime/sim_driver.hpp"
 #include "tandem/runtime/stage.hpp"
 #include "tandem/runtime/worker_lane.hpp"
@@ -40,6 +49,10 @@ class SimExecutor final : public SimDriver::PeriodHook {
   SimExecutor(sim::Cell& cell, SimDriver& driver, Pipeline& pipeline, EventLog& events,
               WorkerLane* lane = nullptr);
   ~SimExecutor() override;
+  /// Adds a rate group (not owned; must outlive the executor), resolved against the driver's
+  /// period (ConfigError for a bad one); groups run in the order added. Call before run();
+  /// the RealtimeExecutor-only fields of `p` are ignored. Returns the group's index.
+  std::size_t add_rate_group(Pipeline& pipeline, const RateGroupParams& p);
   /// Starts the driver (joint count checked) with q0 as the held command. Not real-time.
   void start(const JointVec& q0);
   /// Steps the cell; exceptions from MuJoCo setup propagate, the periods themselves throw nothing.
@@ -52,8 +65,19 @@ class SimExecutor final : public SimDriver::PeriodHook {
   const DriverCommand& command() const noexcept { return command_; }
   std::uint64_t read_faults() const noexcept { return read_faults_; }
   std::uint64_t write_faults() const noexcept { return write_faults_; }
+  std::size_t rate_groups() const noexcept { return groups_.size(); }
+  const RateSchedule& rate_schedule_of(std::size_t k) const noexcept { return groups_[k].schedule; }
+  /// Times group k has run.
+  std::int64_t rate_group_runs(std::size_t k) const noexcept { return groups_[k].runs; }
 
  private:
+  struct Group {
+    Pipeline* pipeline;
+    RateSchedule schedule;
+    std::int64_t runs = 0;
+  };
+  void run_rate_groups(double time) noexcept;
+
   sim::Cell& cell_;
   SimDriver& driver_;
   Pipeline& pipeline_;
@@ -65,6 +89,7 @@ class SimExecutor final : public SimDriver::PeriodHook {
   DriverCommand command_;
   DriverFault last_fault_ = DriverFault::none, last_write_fault_ = DriverFault::none;
   std::uint64_t read_faults_ = 0, write_faults_ = 0;
+  std::vector<Group> groups_;
 };
 
 }  // namespace tandem::runtime

@@ -12,7 +12,8 @@
 
 namespace tandem::runtime {
 
-/// What a stage sees in one period.
+/// What a stage sees in one period. In a rate group's cycle (rate_group.hpp) index and period
+/// are the group's own, and measurement and command are null: the driver is the base loop's.
 struct Cycle {
   std::int64_t index = 0;                     ///< periods since start
   double time = 0.0;                          ///< s since start (index x period; SimExecutor: the cell's clock)

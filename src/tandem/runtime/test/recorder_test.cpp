@@ -113,5 +113,36 @@ TEST(Recorder, AWriterThreadDrainsWhileTheLoopRecords) {
   EXPECT_EQ(read_file(path), read_file(temp("tandem_recorder_thread_whole.csv")));
 }
 
+// The buffer is a ring: a drained row's slot takes a later row, so 3 rows of memory record 10
+// rows when drained in between; without draining, the rows beyond the ring are dropped.
+TEST(Recorder, DrainedSlotsTakeLaterRowsAndAFullRingDrops) {
+  Recorder r({"k"}, 3);
+  const auto drained = temp("tandem_recorder_ring.csv");
+  std::string expected = "k\n";
+  for (int k = 0; k < 10; ++k) {
+    const double v = k;
+    ASSERT_TRUE(r.add_row(&v, 1)) << "row " << k;
+    r.commit();
+    r.drain(drained);
+    expected += std::to_string(k) + "\n";
+  }
+  EXPECT_EQ(read_file(drained), expected);
+  EXPECT_EQ(r.rows(), 10u);
+  EXPECT_EQ(r.drained(), 10u);
+  EXPECT_THROW(r.values("k"), std::logic_error);
+  EXPECT_THROW(r.write_csv(temp("tandem_recorder_ring_whole.csv")), std::logic_error);
+  // Nothing drained now: three more fit, the fourth is dropped; a drain frees the slots again.
+  for (int k = 10; k < 14; ++k) {
+    const double v = k;
+    EXPECT_EQ(r.add_row(&v, 1), k < 13) << "row " << k;
+  }
+  EXPECT_EQ(r.dropped(), 1u);
+  r.commit();
+  EXPECT_EQ(r.drain(drained), 3u);
+  const double v = 14;
+  EXPECT_TRUE(r.add_row(&v, 1));
+  EXPECT_EQ(r.at(r.rows() - 1, 0), 14.0);
+}
+
 }  // namespace
 }  // namespace tandem::runtime

@@ -3,12 +3,14 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "tandem/core/config.hpp"
 #include "tandem/core/malloc_guard.hpp"
 #include "tandem/model/data_paths.hpp"
+#include "tandem/runtime/latest.hpp"
 #include "tandem/runtime/sim_probe.hpp"
 
 namespace tandem::runtime {
@@ -200,6 +202,149 @@ TEST(SimExecutor, RunsWorkerJobsInLockStepAndLogsEachWriteFaultOnce) {
   EXPECT_STREQ(events[0].kind, "write_fault");
   EXPECT_STREQ(events[0].detail, "invalid_value");
   EXPECT_STREQ(events[1].kind, "write_fault_cleared");
+}
+
+/// What the base pipeline hands the rate group each period, and what the group hands back.
+struct BaseSample {
+  std::int64_t index = -1;
+  double q0 = 0.0;  // rad, measured joint 1
+};
+struct GroupSample {
+  std::int64_t run = -1;
+  std::int64_t base_index = -1;  // of the BaseSample the run read
+  double q0 = 0.0;
+};
+
+/// Base side: publishes its index and measured q, reads the group's latest output.
+class BaseSide : public Stage {
+ public:
+  BaseSide(Latest<BaseSample>& out, Latest<GroupSample>& in) : out_(out), in_(in) { seen.reserve(1000); }
+  const char* name() const noexcept override { return "base_side"; }
+  void update(Cycle& c) noexcept override {
+    out_.write(BaseSample{c.index, c.measurement->q[0]});
+    GroupSample g;
+    const bool fresh = in_.read(g);
+    seen.push_back({c.index, fresh ? g.base_index : -1, g.q0});
+  }
+  struct Seen {
+    std::int64_t index, fresh_from;  // fresh_from: the base index the group read, -1: not fresh
+    double q0;
+    bool operator==(const Seen&) const = default;
+  };
+  std::vector<Seen> seen;
+
+ private:
+  Latest<BaseSample>& out_;
+  Latest<GroupSample>& in_;
+};
+
+/// Group side: reads the base's sample, publishes what it made of it.
+class GroupSide : public Stage {
+ public:
+  GroupSide(const SimExecutor*& exec, Latest<BaseSample>& in, Latest<GroupSample>& out)
+      : exec_(exec), in_(in), out_(out) { runs.reserve(1000); }
+  const char* name() const noexcept override { return "group_side"; }
+  void update(Cycle& c) noexcept override {
+    BaseSample b;
+    in_.read(b);
+    out_.write(GroupSample{c.index, b.index, b.q0});
+    runs.push_back({c.index, exec_->periods(), b.index, b.q0, c.period,
+                    c.measurement == nullptr && c.command == nullptr});
+  }
+  struct Run {
+    std::int64_t index, base_period, read_base_index;
+    double q0, period;
+    bool no_driver;
+    bool operator==(const Run&) const = default;
+  };
+  std::vector<Run> runs;
+
+ private:
+  const SimExecutor*& exec_;
+  Latest<BaseSample>& in_;
+  Latest<GroupSample>& out_;
+};
+
+struct GroupedRun {
+  std::vector<BaseSide::Seen> seen;
+  std::vector<GroupSide::Run> runs;
+  JointVec true_q;
+};
+
+/// 500 periods of the wave with a group of period 7.2 ms (7 periods), phase 3.
+GroupedRun run_with_group(const Robot& r, bool with_group) {
+  sim::Cell cell(r.robot, r.tool, {});
+  SimDriver driver(cell, kPeriod);
+  Latest<BaseSample> to_group;
+  Latest<GroupSample> from_group;
+  const SimExecutor* exec_ptr = nullptr;
+  WaveStage wave_stage(r.robot.home);
+  BaseSide base(to_group, from_group);
+  GroupSide group(exec_ptr, to_group, from_group);
+  Pipeline pipeline, slow;
+  pipeline.add(wave_stage);
+  pipeline.add(base);
+  slow.add(group);
+  EventLog events;
+  SimExecutor exec(cell, driver, pipeline, events);
+  exec_ptr = &exec;
+  RateGroupParams p;
+  p.period = 0.0072;
+  p.phase = 3;
+  if (with_group) EXPECT_EQ(exec.add_rate_group(slow, p), 0u);
+  exec.start(r.robot.home);
+  SimRunLimits limits;
+  limits.max_steps = 1000;
+  exec.run(limits);
+  EXPECT_EQ(exec.periods(), 500);
+  if (with_group) EXPECT_EQ(exec.rate_group_runs(0), static_cast<std::int64_t>(group.runs.size()));
+  return {base.seen, group.runs, cell.true_q()};
+}
+
+// Lock-step: the group runs exactly in the base periods 3, 10, 17, ... (index % 7 == 3), after
+// the base pipeline (it reads the base's sample of that very period) and the base reads the
+// group's output in the next period; two runs are identical, and the base's run is the one it
+// has without the group.
+TEST(SimExecutor, RunsARateGroupInLockStepAtItsIndicesAfterTheBasePipeline) {
+  const Robot r;
+  const GroupedRun a = run_with_group(r, true);
+  ASSERT_EQ(a.runs.size(), 71u);  // 3, 10, ..., 493
+  for (std::size_t j = 0; j < a.runs.size(); ++j) {
+    const GroupSide::Run& g = a.runs[j];
+    const auto expected = static_cast<std::int64_t>(3 + 7 * j);
+    EXPECT_EQ(g.index, static_cast<std::int64_t>(j));
+    EXPECT_EQ(g.base_period, expected) << "run " << j;
+    EXPECT_EQ(g.read_base_index, expected) << "the base's sample of the same period";
+    EXPECT_DOUBLE_EQ(g.period, 0.007);
+    EXPECT_TRUE(g.no_driver);
+  }
+  ASSERT_EQ(a.seen.size(), 500u);
+  for (const BaseSide::Seen& s : a.seen) {
+    const bool after_group = s.index >= 4 && (s.index - 4) % 7 == 0;
+    EXPECT_EQ(s.fresh_from, after_group ? s.index - 1 : -1) << "period " << s.index;
+  }
+  const GroupedRun b = run_with_group(r, true);
+  EXPECT_TRUE(a.seen == b.seen);
+  EXPECT_TRUE(a.runs == b.runs);
+  const GroupedRun alone = run_with_group(r, false);
+  for (int i = 0; i < r.robot.dof(); ++i) {
+    EXPECT_EQ(a.true_q[i], b.true_q[i]) << "joint " << i;
+    EXPECT_EQ(a.true_q[i], alone.true_q[i]) << "joint " << i;
+  }
+  EXPECT_GT(std::abs(a.runs.back().q0 - a.runs.front().q0), 1e-3) << "the robot moved";
+}
+
+TEST(SimExecutor, RefusesARateGroupFasterThanTheBase) {
+  const Robot r;
+  sim::Cell cell(r.robot, r.tool, {});
+  SimDriver driver(cell, kPeriod);
+  Pipeline pipeline, slow;
+  EventLog events;
+  SimExecutor exec(cell, driver, pipeline, events);
+  RateGroupParams p;
+  p.period = 0.0005;
+  EXPECT_THROW(exec.add_rate_group(slow, p), ConfigError);
+  EXPECT_EQ(exec.rate_groups(), 0u);
 }
 
 }  // namespace
