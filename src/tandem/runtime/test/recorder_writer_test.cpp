@@ -147,9 +147,12 @@ TEST(RecorderWriter, AFullRingWithAStalledWriterDropsAndCountsAndNeverBlocks) {
   EXPECT_EQ(tap.refused, exec.periods() - 8);
   EXPECT_EQ(rec.dropped(), tap.refused);
   ASSERT_EQ(exec.events().count("recorder_drop"), 1u);
-  for (std::size_t i = 0; i < exec.events().size(); ++i)
-    if (std::string(exec.events()[i].kind) == "recorder_drop")
-      EXPECT_EQ(exec.events()[i].value, 1.0) << "logged at the first drop, period 8";
+  for (std::size_t i = 0; i < exec.events().size(); ++i) {
+    if (std::string(exec.events()[i].kind) == "recorder_drop") {
+      EXPECT_EQ(exec.events()[i].value, 1.0) << "logged at the first drop";
+      EXPECT_DOUBLE_EQ(exec.events()[i].time, 0.008) << "period 8";
+    }
+  }
   const std::vector<std::string> lines = lines_of(csv);
   ASSERT_EQ(lines.size(), 9u);
   for (std::size_t i = 1; i < lines.size(); ++i) EXPECT_EQ(std::stoll(lines[i]), static_cast<long long>(i - 1));

@@ -291,13 +291,17 @@ GroupedRun run_with_group(const Robot& r, bool with_group) {
   RateGroupParams p;
   p.period = 0.0072;
   p.phase = 3;
-  if (with_group) EXPECT_EQ(exec.add_rate_group(slow, p), 0u);
+  if (with_group) {
+    EXPECT_EQ(exec.add_rate_group(slow, p), 0u);
+  }
   exec.start(r.robot.home);
   SimRunLimits limits;
   limits.max_steps = 1000;
   exec.run(limits);
   EXPECT_EQ(exec.periods(), 500);
-  if (with_group) EXPECT_EQ(exec.rate_group_runs(0), static_cast<std::int64_t>(group.runs.size()));
+  if (with_group) {
+    EXPECT_EQ(exec.rate_group_runs(0), static_cast<std::int64_t>(group.runs.size()));
+  }
   return {base.seen, group.runs, cell.true_q()};
 }
 
