@@ -65,10 +65,12 @@ class Tap final : public Stage {
   Recorder& r_;
 };
 
-RealtimeExecutorParams unprivileged() {
+// SCHED_FIFO where permitted, so the loop keeps its rate on this shared machine; the writer
+// stays at normal priority, as in a real run.
+RealtimeExecutorParams params() {
   RealtimeExecutorParams p;
-  p.lock_memory = false;
-  p.fifo_priority = 0;
+  p.lock_memory = false;  // MCL_FUTURE would cap every later allocation of the test process
+  p.fifo_priority = 30;
   p.watchdog_margin = 0.5;
   return p;
 }
@@ -81,21 +83,24 @@ FakeDriverParams fake() {
   return p;
 }
 
-// 0.4 s at 1 kHz into a ring of 128 rows drained every 2 ms: every row the loop recorded is in
-// the CSV once, in order, byte for byte what write_csv makes of the same rows, although the
-// ring held at most 128 of them at any time.
+// 520 periods at 1 kHz (about 0.5 s) into a ring of 128 rows drained every 2 ms: every row
+// the loop recorded is in the CSV once, in order, byte for byte what write_csv makes of the
+// same rows, although the ring held at most 128 of them at any time.
 TEST(RecorderWriter, EveryRowTheLoopRecordsIsInTheCsvInOrder) {
   constexpr std::size_t kCapacity = 128;
+  constexpr std::uint64_t kPeriods = 520;
   Recorder rec({"k", "half", "t"}, kCapacity);
   Tap tap(rec);
   FakeDriver driver(fake());
   Pipeline pipeline;
   pipeline.add(tap);
-  RealtimeExecutor exec(driver, pipeline, unprivileged());
+  RealtimeExecutor exec(driver, pipeline, params());
   const auto csv = temp("signals.csv");
   exec.add_recorder(rec, csv, 0.002);
   exec.start(JointVec::Zero(kDof));
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const auto t0 = std::chrono::steady_clock::now();
+  while (exec.periods() < kPeriods && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   exec.stop();
 
   const RecorderWriter& w = exec.recorder_writer(0);
@@ -133,7 +138,7 @@ TEST(RecorderWriter, AFullRingWithAStalledWriterDropsAndCountsAndNeverBlocks) {
   FakeDriver driver(fake());
   Pipeline pipeline;
   pipeline.add(tap);
-  RealtimeExecutor exec(driver, pipeline, unprivileged());
+  RealtimeExecutor exec(driver, pipeline, params());
   const auto csv = temp("stalled.csv");
   exec.add_recorder(rec, csv, 10.0);
   const auto t0 = std::chrono::steady_clock::now();
@@ -142,7 +147,9 @@ TEST(RecorderWriter, AFullRingWithAStalledWriterDropsAndCountsAndNeverBlocks) {
   exec.stop();
   const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  EXPECT_GE(exec.periods(), 120u) << "about 200 periods: the loop never waited";
+  // About 200 periods (fewer when this machine preempts the loop); a loop that waited for the
+  // writer would have stopped in period 8.
+  EXPECT_GE(exec.periods(), 50u);
   EXPECT_EQ(rec.rows(), 8u);
   EXPECT_EQ(tap.refused, exec.periods() - 8);
   EXPECT_EQ(rec.dropped(), tap.refused);
@@ -164,7 +171,7 @@ TEST(RecorderWriter, AnUnwritablePathFailsAtStartNotInTheLoop) {
   Recorder rec({"k"}, 8);
   FakeDriver driver(fake());
   Pipeline pipeline;
-  RealtimeExecutor exec(driver, pipeline, unprivileged());
+  RealtimeExecutor exec(driver, pipeline, params());
   exec.add_recorder(rec, "/nonexistent-dir/signals.csv");
   EXPECT_THROW(exec.start(JointVec::Zero(kDof)), std::runtime_error);
   EXPECT_FALSE(exec.running());
