@@ -83,9 +83,9 @@ class Publisher final : public Stage {
 };
 
 /// The 1 kHz side: reads the mailbox and the event ring every period and checks what it got
-/// against what the group can have written; counts its own allocations (the malloc guard is
-/// per thread: opened and closed in this stage, around the reads and the executor's own work
-/// of the last period).
+/// against what the group can have written; counts the loop thread's allocations (the malloc
+/// guard counts per thread: it stays open from one period's stage to the next, so it sees the
+/// executor's own work too; read only on the loop thread, which the count belongs to).
 class Reader final : public Stage {
  public:
   Reader(Latest<Published>& box, SpscRing<std::int64_t>& events, const Publisher& publisher)
@@ -111,10 +111,6 @@ class Reader final : public Stage {
     }
     allocations += guard_->count();
     ++periods;
-  }
-  void close() {
-    if (guard_) allocations += guard_->count();
-    guard_.reset();
   }
   // Written by the loop thread, read after stop().
   std::uint64_t torn = 0, never_written = 0, out_of_order = 0, fresh_reads = 0, periods = 0;
@@ -171,7 +167,6 @@ TEST(RateGroupThread, RunsA30HzGroupBesideThe1kHzLoopThroughTheMailboxes) {
   exec.start(JointVec::Zero(kDof));
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   exec.stop();
-  reader.close();
   const RateGroupThread& group = exec.rate_group(0);
 
   // Runs: on the loop's grid, one per 33 base deadlines (ran or skipped).
