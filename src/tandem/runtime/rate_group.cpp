@@ -18,10 +18,12 @@ RateSchedule rate_schedule(double base_period, const RateGroupParams& p) {
   } else {
     // Nearest whole multiple; a period shorter than the base loop's cannot be one.
     if (!std::isfinite(p.period) || p.period < base_period * (1.0 - 1e-9))
-      throw ConfigError(file, "period", std::to_string(p.period),
-                        ">= the base period " + std::to_string(base_period) + " s (or set divisor)");
+      throw ConfigError(
+          file, "period", std::to_string(p.period),
+          ">= the base period " + std::to_string(base_period) + " s (or set divisor)");
     const double ratio = std::round(p.period / base_period);
-    if (ratio > 1e9) throw ConfigError(file, "period", std::to_string(p.period), "< 1e9 base periods");
+    if (ratio > 1e9)
+      throw ConfigError(file, "period", std::to_string(p.period), "< 1e9 base periods");
     s.divisor = static_cast<int>(ratio);
   }
   if (p.phase < 0 || p.phase >= s.divisor)

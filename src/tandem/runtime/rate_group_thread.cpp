@@ -76,8 +76,7 @@ void RateGroupThread::loop() noexcept {
       const std::int64_t skipped = deadlines_passed(next, end, period_ns_);
       overruns_.fetch_add(1, std::memory_order_relaxed);
       missed_.fetch_add(static_cast<std::uint64_t>(skipped), std::memory_order_relaxed);
-      events_.add(time_of(index_ - 1), "overrun", name_,
-                  static_cast<double>(end - next) * 1e-9);
+      events_.add(time_of(index_ - 1), "overrun", name_, static_cast<double>(end - next) * 1e-9);
       deadline = next + skipped * period_ns_;
     } else {
       deadline = next;

@@ -55,7 +55,8 @@ class RateGroupThread {
   const EventLog& events() const noexcept { return events_; }
   int fifo_priority_asked() const noexcept { return fifo_priority_; }
   bool fifo() const noexcept { return fifo_; }
-  int fifo_errno() const noexcept { return fifo_errno_; }  ///< of pthread_setschedparam, 0 if granted or not asked
+  /// errno of pthread_setschedparam; 0 if granted or not asked for.
+  int fifo_errno() const noexcept { return fifo_errno_; }
 
  private:
   void loop() noexcept;

@@ -92,7 +92,9 @@ class RealtimeExecutor {
   /// (std::logic_error). Returns the writer's index.
   std::size_t add_recorder(Recorder& recorder, const std::filesystem::path& csv,
                            double interval = 0.05);
-  const RecorderWriter& recorder_writer(std::size_t k) const noexcept { return *recorders_[k].writer; }
+  const RecorderWriter& recorder_writer(std::size_t k) const noexcept {
+    return *recorders_[k].writer;
+  }
 
   /// Starts the recorder writers, the driver (driver.start(q_expected); may throw), the loop
   /// thread and the rate groups' threads, and returns once each thread has applied its

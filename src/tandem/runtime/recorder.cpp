@@ -61,7 +61,8 @@ std::size_t Recorder::channel(const std::string& name) const {
 
 void Recorder::check_held(const char* what) const {
   if (rows_ > capacity_)
-    throw std::logic_error(std::string("Recorder::") + what + ": " + std::to_string(rows_ - capacity_) +
+    throw std::logic_error(std::string("Recorder::") + what + ": " +
+                           std::to_string(rows_ - capacity_) +
                            " rows were overwritten after draining; the drained CSV holds them");
 }
 

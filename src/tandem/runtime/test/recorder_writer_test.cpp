@@ -99,7 +99,8 @@ TEST(RecorderWriter, EveryRowTheLoopRecordsIsInTheCsvInOrder) {
   exec.add_recorder(rec, csv, 0.002);
   exec.start(JointVec::Zero(kDof));
   const auto t0 = std::chrono::steady_clock::now();
-  while (exec.periods() < kPeriods && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1))
+  while (exec.periods() < kPeriods &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(1))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   exec.stop();
 
@@ -162,7 +163,8 @@ TEST(RecorderWriter, AFullRingWithAStalledWriterDropsAndCountsAndNeverBlocks) {
   }
   const std::vector<std::string> lines = lines_of(csv);
   ASSERT_EQ(lines.size(), 9u);
-  for (std::size_t i = 1; i < lines.size(); ++i) EXPECT_EQ(std::stoll(lines[i]), static_cast<long long>(i - 1));
+  for (std::size_t i = 1; i < lines.size(); ++i)
+    EXPECT_EQ(std::stoll(lines[i]), static_cast<long long>(i - 1));
   EXPECT_EQ(exec.recorder_writer(0).rows_written(), 8u);
   EXPECT_LT(took, 2.0);
 }
