@@ -1,29 +1,27 @@
 #include "tandem/app/coaching_runner.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
-#include <memory>
-#include <optional>
 
 #include <Eigen/LU>
 #include <fmt/format.h>
 
-#include "tandem/app/csv_log.hpp"
+#include "tandem/app/coaching_stage.hpp"
 #include "tandem/app/polyline_distance.hpp"
-#include "tandem/app/progress_bar.hpp"
-#include "tandem/app/report_html.hpp"
 #include "tandem/app/rms_accumulator.hpp"
-#include "tandem/app/run_folder.hpp"
+#include "tandem/app/run_output.hpp"
+#include "tandem/app/sim_run.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/core/minimum_jerk_shape.hpp"
 #include "tandem/core/so3.hpp"
-#include "tandem/interaction/coaching_controller.hpp"
 #include "tandem/motion/dmp_obstacle_coupling.hpp"
 #include "tandem/motion/path_join.hpp"
 #include "tandem/motion/quaternion_dmp.hpp"
 #include "tandem/motion/trajectory_record.hpp"
+#include "tandem/runtime/recorder.hpp"
+#include "tandem/runtime/sim_rig.hpp"
 #include "tandem/sim/cell.hpp"
 
 namespace tandem::app {
@@ -37,7 +35,6 @@ double CoachingRun::metric(const std::string& key) const {
 namespace {
 
 using interaction::CoachingPhase;
-using interaction::CoachingReference;
 
 /// J: a limited draw leaves T = δ up to the rounding of T − (T − δ) (a few ulp of a 1-10 J tank,
 /// ~1e-15 J); a full draw that happens to leave less than this above δ is counted too.
@@ -109,317 +106,6 @@ int basis_for(const motion::SegmentationParams& p, double duration) {
                     p.max_basis);
 }
 
-/// The nominal path: the pose DMP's rollout at the control period, in scenario time (the path
-/// starts after lead_time; before it the start, after it the goal, both at rest).
-class NominalPath {
- public:
-  NominalPath(motion::PoseTrajectory traj, double lead, double dt)
-      : traj_(std::move(traj)), lead_(lead), dt_(dt) {}
-  CoachingReference at(double t) const {
-    const double u = (t - lead_) / dt_;
-    CoachingReference r;
-    if (u <= 0.0) {
-      r.pose = traj_.pose.front();
-      return r;
-    }
-    const auto last = traj_.size() - 1;
-    if (u >= static_cast<double>(last)) {
-      r.pose = traj_.pose.back();
-      return r;
-    }
-    const auto i = static_cast<std::size_t>(u);
-    const double f = u - static_cast<double>(i);
-    const Pose& a = traj_.pose[i];
-    const Pose& b = traj_.pose[i + 1];
-    r.pose.position = a.position + f * (b.position - a.position);
-    r.pose.orientation = quat_slerp(a.orientation, b.orientation, f);
-    r.velocity = (1 - f) * traj_.velocity[i].vector() + f * traj_.velocity[i + 1].vector();
-    r.acceleration =
-        (1 - f) * traj_.acceleration[i].vector() + f * traj_.acceleration[i + 1].vector();
-    return r;
-  }
-  Pose pose(double t) const { return at(t).pose; }
-  double end_time() const { return lead_ + dt_ * static_cast<double>(traj_.size() - 1); }
-  const motion::PoseTrajectory& trajectory() const { return traj_; }
-
- private:
-  motion::PoseTrajectory traj_;
-  double lead_, dt_;
-};
-
-/// A joined path as a reference: samples `dt` apart from t0, velocities and accelerations by
-/// central differences, linear in between.
-class JoinedReference {
- public:
-  JoinedReference(std::vector<Pose> poses, double t0, double dt)
-      : p_(std::move(poses)), t0_(t0), dt_(dt) {
-    const std::size_t n = p_.size();
-    v_.assign(n, Vec6::Zero());
-    a_.assign(n, Vec6::Zero());
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t lo = i == 0 ? 0 : i - 1, hi = std::min(n - 1, i + 1);
-      const double h = dt_ * static_cast<double>(hi - lo);
-      v_[i].head<3>() = (p_[hi].position - p_[lo].position) / h;
-      v_[i].tail<3>() = angular_velocity_between(p_[lo].orientation, p_[hi].orientation, h);
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t lo = i == 0 ? 0 : i - 1, hi = std::min(n - 1, i + 1);
-      a_[i] = (v_[hi] - v_[lo]) / (dt_ * static_cast<double>(hi - lo));
-    }
-  }
-  double end_time() const { return t0_ + dt_ * static_cast<double>(p_.size() - 1); }
-  CoachingReference at(double t) const {
-    const double u = std::clamp((t - t0_) / dt_, 0.0, static_cast<double>(p_.size() - 1));
-    const auto i = std::min(static_cast<std::size_t>(u), p_.size() - 2);
-    const double f = u - static_cast<double>(i);
-    CoachingReference r;
-    r.pose.position = p_[i].position + f * (p_[i + 1].position - p_[i].position);
-    r.pose.orientation = quat_slerp(p_[i].orientation, p_[i + 1].orientation, f);
-    r.velocity = (1 - f) * v_[i] + f * v_[i + 1];
-    r.acceleration = (1 - f) * a_[i] + f * a_[i + 1];
-    return r;
-  }
-
- private:
-  std::vector<Pose> p_;
-  std::vector<Vec6> v_, a_;
-  double t0_, dt_;
-};
-
-/// The coaching experiment as one cell component at the control rate.
-class CoachingProgram : public sim::CellController {
- public:
-  CoachingProgram(const Scenario& s, const NominalPath& nominal, const Vec3& p_tcp_handle,
-                  double period, CoachingRun& run)
-      : s_(s),
-        c_(s.coaching),
-        nominal_(nominal),
-        p_tcp_handle_(p_tcp_handle),
-        period_(period),
-        run_(run),
-        controller_(s.robot_description, *s.tool_description, s.coaching.controller),
-        record_(static_cast<std::size_t>(s.duration * s.coaching.record_rate) + 16,
-                std::max<std::size_t>(1, s.coaching.corrections.size())),
-        history_(static_cast<std::size_t>(std::lround(s.coaching.join_period / period)) + 2) {
-    const auto n = static_cast<std::size_t>(s.duration / period) + 16;
-    for (auto* v : {&run_.t, &run_.phase, &run_.force_x, &run_.force_y, &run_.force_z,
-                    &run_.stiffness_x, &run_.stiffness_z, &run_.damping_x, &run_.braking,
-                    &run_.tank, &run_.speed, &run_.tank_stored, &run_.tank_drawn})
-      v->reserve(n);
-    for (auto* v : {&run_.reference, &run_.setpoint, &run_.tcp, &run_.intent}) v->reserve(n);
-    record_every_ = std::max(1L, std::lround(1.0 / (s.coaching.record_rate * period)));
-    nominal_k_ = s.coaching.controller.coaching.stiffness.nominal;
-  }
-  double period() const override { return period_; }
-
-  void tick(sim::Cell& cell) override {
-    const double t = cell.time();
-    const sim::RobotState st = cell.read_joint_state();
-    const Wrench ft = cell.read_ft();
-    if (first_) {
-      controller_.reset(st.q, ft);
-      first_ = false;
-    }
-    // The reference: the joined path after a release (it is the new path to track, to its end:
-    // no jump where it meets the retained path), else the old (nominal) path.
-    CoachingReference ref;
-    bool on_path = true;
-    if (join_ && t <= join_->end_time() && phase_ != CoachingPhase::correcting) {
-      ref = join_->at(t);
-      on_path = t >= reach_at_;
-    } else {
-      ref = nominal_.at(t);
-    }
-    // The operator: along the nominal path plus the correction offset while grasping; the hand
-    // hovers at the handle otherwise (so that a grasp starts where the handle is).
-    // Grasping, the person moves the hand on with the path from where the handle was at the
-    // grasp, plus the correction offset (so the intent is continuous at the grasp).
-    Vec3 intent = cell.handle_position();
-    const CoachingCorrection* now = nullptr;
-    for (const auto& corr : c_.corrections)
-      if (t >= corr.start && t < corr.end) now = &corr;
-    if (now != active_) {
-      active_ = now;
-      if (now) grasp_handle_ = cell.handle_position() - nominal_.pose(t) * p_tcp_handle_;
-    }
-    if (now)
-      intent = nominal_.pose(t) * p_tcp_handle_ + grasp_handle_ +
-               now->offset * correction_profile(*now, t);
-    const Vec3 v_intent = have_intent_ ? Vec3((intent - last_intent_) / period_) : Vec3::Zero();
-    last_intent_ = intent;
-    have_intent_ = true;
-    cell.set_hand_intent(intent, v_intent);
-
-    const CoachingPhase before = phase_;
-    interaction::CoachingInput in{st.q, ft, true, ref, on_path, period_};
-    interaction::CoachingOutput out;
-    const Status status = controller_.update(in, out);
-    cell.command_joint_positions(out.q_command);
-    const auto& co = out.coaching;
-    phase_ = co.phase;
-    history_[k_ % history_.size()] = co.admittance.setpoint;
-
-    if (k_ % record_every_ == 0 && usable(status)) record_.record(t, out.sensing.X_WT);
-    if (co.events.grasped) {
-      ++grasps_;
-      if (before == CoachingPhase::rejoining) ++interrupted_;  // a new correction before the rejoin
-      if (record_.size() > 0 && !record_.correcting()) record_.mark_correction_start();
-    }
-    if (co.events.released) {
-      ++releases_;
-      if (record_.correcting()) record_.mark_correction_end();
-      make_join(t, co.release_pose);
-    }
-    if (co.events.rejoined) {
-      ++rejoins_;
-      if (!(co.tank.stiffness.array() >= nominal_k_.array()).all()) ++rejoined_soft_;
-      if (release_time_ >= 0) rejoin_times_.push_back(t - release_time_);
-    }
-    // Bookkeeping of the acceptance items, every period.
-    min_tank_ = std::min(min_tank_, co.tank.tank_energy);
-    // The tank's books: T changes by exactly what was stored minus what was drawn.
-    if (have_tank_)
-      books_error_ = std::max(books_error_, std::abs(co.tank.tank_energy - last_tank_ -
-                                                     (co.tank.stored - co.tank.drawn)));
-    last_tank_ = co.tank.tank_energy;
-    have_tank_ = true;
-    // A draw the tank could not pay in full gives T − δ and leaves T at δ (energy_tank.hpp): the
-    // eq. 4.27 plan asked for more than was there (the error exceeded the bound of eq. 4.24).
-    // Once at δ, the next periods of the interval get nothing (drawn = 0) although the plan's
-    // rate at the present error still asks for energy: those count too. T ≥ δ itself is the
-    // tank's clamp and proves nothing; this count can be non-zero.
-    const bool at_floor = co.tank.tank_energy - tank_floor_ <= kTankFloorRounding;
-    const bool asks = co.tank.stiffening && !co.tank.waiting &&
-                      co.tank.rate.dot(co.error.cwiseAbs2()) > 0.0;
-    if (at_floor && (co.tank.drawn > 0.0 || asks)) ++limited_draws_;
-    // The spring's books: what the stiffness rise of this period puts into the spring at the
-    // period's error, ½ Σ Δk_i x̃_i² (eq. 4.25), is what was drawn. Not in a period with a grasp or
-    // release (soften() lowers K_d after the update).
-    if (!co.events.grasped && !co.events.released) {
-      const Vec6 dk = (co.tank.stiffness - co.stiffness).cwiseMax(0.0);
-      spring_books_error_ =
-          std::max(spring_books_error_, std::abs(0.5 * dk.dot(co.error.cwiseAbs2()) - co.tank.drawn));
-    }
-    const bool soft = !(co.stiffness.array() >= nominal_k_.array()).all();
-    if (before == CoachingPhase::rejoining && soft && !co.braking) ++unbraked_soft_;
-    if (before == CoachingPhase::correcting) {
-      peak_correcting_speed_ =
-          std::max(peak_correcting_speed_, co.admittance.velocity.head<3>().norm());
-      if (co.braking) braking_time_ += period_;
-    }
-    max_intervals_ = std::max(max_intervals_, co.tank.intervals);
-    const Vec3 x = cell.tcp_pose().position;
-    if (grasps_ == 0 && !cell.grasping() && t > s_.coaching.path.lead_time) {  // nobody touches yet
-      tcp_error_.add((x - ref.pose.position).norm());
-      setpoint_error_.add((co.admittance.setpoint.position - ref.pose.position).norm());
-    }
-    if (grasps_ > 0 && grasps_ == rejoins_ && phase_ == CoachingPhase::tracking && !cell.grasping())
-      after_error_.add((x - ref.pose.position).norm());
-
-    run_.t.push_back(t);
-    run_.phase.push_back(static_cast<double>(phase_));
-    const Vec6& F = out.sensing.wrench_tcp_W;
-    run_.force_x.push_back(F[0]);
-    run_.force_y.push_back(F[1]);
-    run_.force_z.push_back(F[2]);
-    run_.stiffness_x.push_back(co.stiffness[0]);
-    run_.stiffness_z.push_back(co.stiffness[2]);
-    run_.damping_x.push_back(co.damping[0]);
-    run_.braking.push_back(co.braking ? 1.0 : 0.0);
-    run_.tank.push_back(co.tank.tank_energy);
-    run_.tank_stored.push_back(co.tank.stored);
-    run_.tank_drawn.push_back(co.tank.drawn);
-    run_.speed.push_back(co.admittance.velocity.head<3>().norm());
-    run_.reference.push_back(ref.pose.position);
-    run_.setpoint.push_back(co.admittance.setpoint.position);
-    run_.tcp.push_back(x);
-    run_.intent.push_back(intent);
-    ++k_;
-  }
-
-  /// Eq. 4.30 at a release: from the release point, with the release step, to the old path
-  /// from the corresponding point on, join_period apart.
-  void make_join(double t, const Pose& release) {
-    release_time_ = t;
-    const double dt = c_.join_period;
-    const double end = nominal_.end_time() + std::max(0.0, s_.coaching.path.tail_time - 0.2);
-    const auto n = static_cast<std::size_t>(std::floor((end - t) / dt)) + 1;
-    join_.reset();
-    if (n < 3) return;  // released at the very end: the old path's goal is the reference
-    CoachingJoin j;
-    j.t_release = t;
-    j.release = release;
-    const auto back = static_cast<std::size_t>(std::lround(dt / period_));
-    j.release_prev = history_[(k_ + history_.size() - back) % history_.size()];
-    j.corresponding = nominal_.pose(t);
-    for (std::size_t i = 0; i < n; ++i)
-      j.retained.push_back(nominal_.pose(t + dt * static_cast<double>(i)));
-    motion::PathJoinParams jp = c_.join;
-    jp.epsilon = motion::equivalent_epsilon(c_.join.epsilon, c_.join_period_ref, dt);
-    j.joined = motion::join_pose_path(j.retained, j.release_prev, j.release, jp);
-    // Constraints of eq. 4.30 on the poses returned (positions; orientations in the release chart).
-    const Quat qi = release.orientation.conjugate();
-    auto coords = [&](const Pose& X) -> Vec6 {
-      Vec6 v;
-      v << X.position, quat_log(X.orientation * qi);
-      return v;
-    };
-    const Vec6 y1 = coords(j.joined[0]), y2 = coords(j.joined[1]);
-    const Vec6 cr_n = coords(j.release), cr_n1 = coords(j.release_prev);
-    j.constraint_residual = std::max((y1 - cr_n).cwiseAbs().maxCoeff(),
-                                     ((cr_n1 - cr_n) - (y1 - y2)).cwiseAbs().maxCoeff());
-    auto gap = [&](std::size_t i) {
-      return std::max((j.joined[i].position - j.retained[i].position).norm(),
-                      orientation_error(j.retained[i].orientation, j.joined[i].orientation).norm());
-    };
-    std::size_t reach = n;
-    for (std::size_t i = n; i-- > 0;) {
-      if (gap(i) > c_.join_tolerance) break;
-      reach = i;
-    }
-    j.final_gap = gap(n - 1);
-    j.reach_time = reach < n ? dt * static_cast<double>(reach) : -1.0;
-    reach_at_ = reach < n ? t + j.reach_time : std::numeric_limits<double>::infinity();
-    join_ = std::make_unique<JoinedReference>(j.joined, t, dt);
-    run_.joins.push_back(std::move(j));
-  }
-
-  const motion::TrajectoryRecord& record() const { return record_; }
-  const interaction::CoachingController& controller() const { return controller_; }
-
-  int grasps_ = 0, releases_ = 0, rejoins_ = 0, rejoined_soft_ = 0, max_intervals_ = 0,
-      interrupted_ = 0;
-  long unbraked_soft_ = 0, limited_draws_ = 0;
-  double min_tank_ = std::numeric_limits<double>::infinity();
-  double books_error_ = 0, spring_books_error_ = 0;  // J, largest over the periods
-  double peak_correcting_speed_ = 0, braking_time_ = 0;
-  std::vector<double> rejoin_times_;
-  Accumulator tcp_error_, setpoint_error_, after_error_;
-  CoachingPhase phase_ = CoachingPhase::tracking;
-
- private:
-  const Scenario& s_;
-  const CoachingScenario& c_;
-  const NominalPath& nominal_;
-  Vec3 p_tcp_handle_;
-  double period_;
-  CoachingRun& run_;
-  interaction::CoachingController controller_;
-  motion::TrajectoryRecord record_;
-  std::vector<Pose> history_;  // set-points of the last periods (ring)
-  std::unique_ptr<JoinedReference> join_;
-  double tank_floor_ = c_.controller.coaching.stiffness.tank.min_energy;  // δ, J
-  double last_tank_ = 0;
-  bool have_tank_ = false;
-  double reach_at_ = 0, release_time_ = -1;
-  Vec6 nominal_k_{Vec6::Zero()};
-  long record_every_ = 10, k_ = 0;
-  bool first_ = true, have_intent_ = false;
-  Vec3 last_intent_{Vec3::Zero()};
-  const CoachingCorrection* active_ = nullptr;  // the correction the hand is doing now
-  Vec3 grasp_handle_{Vec3::Zero()};             // handle minus nominal handle point at the grasp
-};
-
 std::vector<Vec3> positions(const motion::PoseTrajectory& tr) {
   std::vector<Vec3> p;
   p.reserve(tr.size());
@@ -467,10 +153,189 @@ double clearance(const std::vector<Vec3>& path, const Vec3& o, double r) {
   return c;
 }
 
+
+/// The simulated operator as a stage: along the nominal path plus the correction offset while
+/// grasping; the hand hovers at the handle otherwise (so that a grasp starts where the handle
+/// is). Grasping, the person moves the hand on with the path from where the handle was at the
+/// grasp, plus the correction offset (so the intent is continuous at the grasp).
+class CoachingOperator : public runtime::Stage {
+ public:
+  CoachingOperator(const CoachingScenario& c, const NominalPath& nominal, const Vec3& p_tcp_handle, double period,
+                   const runtime::SimProbe& probe, runtime::SimPerson& person)
+      : c_(c), nominal_(nominal), p_tcp_handle_(p_tcp_handle), period_(period), probe_(probe), person_(person) {}
+  const char* name() const noexcept override { return "coaching_operator"; }
+  void update(runtime::Cycle& cy) noexcept override {
+    const double t = cy.time;
+    Vec3 intent = probe_.handle_position();
+    const CoachingCorrection* now = nullptr;
+    for (const auto& corr : c_.corrections)
+      if (t >= corr.start && t < corr.end) now = &corr;
+    if (now != active_) {
+      active_ = now;
+      if (now) grasp_handle_ = probe_.handle_position() - nominal_.pose(t) * p_tcp_handle_;
+    }
+    if (now) intent = nominal_.pose(t) * p_tcp_handle_ + grasp_handle_ + now->offset * correction_profile(*now, t);
+    const Vec3 v_intent = have_intent_ ? Vec3((intent - intent_) / period_) : Vec3::Zero();
+    intent_ = intent;
+    have_intent_ = true;
+    person_.set_hand_intent(intent, v_intent);
+  }
+  const Vec3& intent() const noexcept { return intent_; }
+
+ private:
+  const CoachingScenario& c_;
+  const NominalPath& nominal_;
+  Vec3 p_tcp_handle_;
+  double period_;
+  const runtime::SimProbe& probe_;
+  runtime::SimPerson& person_;
+  const CoachingCorrection* active_ = nullptr;  // the correction the hand is doing now
+  Vec3 grasp_handle_{Vec3::Zero()};             // handle minus nominal handle point at the grasp
+  Vec3 intent_{Vec3::Zero()};
+  bool have_intent_ = false;
+};
+
+/// The acceptance bookkeeping of every period, from the program's output and the probe's
+/// ground truth (true TCP, grasp), and the recordings: signals.csv at the record rate and the
+/// 1 kHz traces of the plots and per-period checks, both preallocated for the whole run.
+class CoachingTruth : public runtime::Stage {
+ public:
+  CoachingTruth(const Scenario& s, const CoachingStage& program, const CoachingOperator& op,
+                const runtime::SimProbe& probe, double period)
+      : s_(s),
+        program_(program),
+        op_(op),
+        probe_(probe),
+        period_(period),
+        nominal_k_(s.coaching.controller.coaching.stiffness.nominal),
+        tank_floor_(s.coaching.controller.coaching.stiffness.tank.min_energy),
+        signals_every_(std::max(1L, std::lround(s.controller_rate / s.record_rate))),
+        signals_(std::make_shared<runtime::Recorder>(std::vector<std::string>{"t", "phase", "force_x", "force_y", "force_z", "stiffness_x", "stiffness_z", "damping_x",
+                  "braking", "tank_energy", "speed", "ref_x", "ref_y", "ref_z", "setpoint_x", "setpoint_y",
+                  "setpoint_z", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z"},
+                 periods(s, period) / static_cast<std::size_t>(signals_every_) + 2)),
+        trace_(trace_channels(), periods(s, period)) {}
+  const char* name() const noexcept override { return "coaching_truth"; }
+
+  static std::size_t periods(const Scenario& s, double period) {
+    return static_cast<std::size_t>(s.duration / period) + 16;
+  }
+  static std::vector<std::string> trace_channels() {
+    return {"t", "phase", "force_x", "force_y", "force_z", "stiffness_x", "stiffness_z", "damping_x",
+            "braking", "tank", "speed", "tank_stored", "tank_drawn"};
+  }
+
+  void update(runtime::Cycle& cy) noexcept override {
+    const double t = cy.time;
+    const auto& out = program_.output();
+    const auto& co = out.coaching;
+    const CoachingPhase before = program_.phase_before(), phase = program_.phase();
+    if (co.events.grasped) {
+      ++grasps_;
+      if (before == CoachingPhase::rejoining) ++interrupted_;  // a new correction before the rejoin
+    }
+    if (co.events.released) {
+      ++releases_;
+      release_time_ = t;
+    }
+    if (co.events.rejoined) {
+      ++rejoins_;
+      if (!(co.tank.stiffness.array() >= nominal_k_.array()).all()) ++rejoined_soft_;
+      if (release_time_ >= 0) rejoin_time_max_ = std::max(rejoin_time_max_, t - release_time_);
+    }
+    min_tank_ = std::min(min_tank_, co.tank.tank_energy);
+    // The tank's books: T changes by exactly what was stored minus what was drawn.
+    if (have_tank_)
+      books_error_ = std::max(books_error_, std::abs(co.tank.tank_energy - last_tank_ - (co.tank.stored - co.tank.drawn)));
+    last_tank_ = co.tank.tank_energy;
+    have_tank_ = true;
+    // A draw the tank could not pay in full gives T − δ and leaves T at δ (energy_tank.hpp): the
+    // eq. 4.27 plan asked for more than was there (the error exceeded the bound of eq. 4.24).
+    // Once at δ, the next periods of the interval get nothing (drawn = 0) although the plan's
+    // rate at the present error still asks for energy: those count too. T ≥ δ itself is the
+    // tank's clamp and proves nothing; this count can be non-zero.
+    const bool at_floor = co.tank.tank_energy - tank_floor_ <= kTankFloorRounding;
+    const bool asks = co.tank.stiffening && !co.tank.waiting && co.tank.rate.dot(co.error.cwiseAbs2()) > 0.0;
+    if (at_floor && (co.tank.drawn > 0.0 || asks)) ++limited_draws_;
+    // The spring's books: what the stiffness rise of this period puts into the spring at the
+    // period's error, ½ Σ Δk_i x̃_i² (eq. 4.25), is what was drawn. Not in a period with a grasp or
+    // release (soften() lowers K_d after the update).
+    if (!co.events.grasped && !co.events.released) {
+      const Vec6 dk = (co.tank.stiffness - co.stiffness).cwiseMax(0.0);
+      spring_books_error_ = std::max(spring_books_error_, std::abs(0.5 * dk.dot(co.error.cwiseAbs2()) - co.tank.drawn));
+    }
+    const bool soft = !(co.stiffness.array() >= nominal_k_.array()).all();
+    if (before == CoachingPhase::rejoining && soft && !co.braking) ++unbraked_soft_;
+    if (before == CoachingPhase::correcting) {
+      peak_correcting_speed_ = std::max(peak_correcting_speed_, co.admittance.velocity.head<3>().norm());
+      if (co.braking) braking_time_ += period_;
+    }
+    max_intervals_ = std::max(max_intervals_, co.tank.intervals);
+    const Vec3 x = probe_.tcp_pose().position;
+    const Pose& ref = program_.reference().pose;
+    if (grasps_ == 0 && !probe_.grasping() && t > s_.coaching.path.lead_time) {  // nobody touches yet
+      tcp_error_.add((x - ref.position).norm());
+      setpoint_error_.add((co.admittance.setpoint.position - ref.position).norm());
+    }
+    if (grasps_ > 0 && grasps_ == rejoins_ && phase == CoachingPhase::tracking && !probe_.grasping())
+      after_error_.add((x - ref.position).norm());
+
+    const Vec6& F = out.sensing.wrench_tcp_W;
+    const double speed = co.admittance.velocity.head<3>().norm();
+    const double trace[] = {t, static_cast<double>(phase), F[0], F[1], F[2], co.stiffness[0], co.stiffness[2],
+                            co.damping[0], co.braking ? 1.0 : 0.0, co.tank.tank_energy, speed, co.tank.stored,
+                            co.tank.drawn};
+    trace_.add_row(trace, std::size(trace));
+    if (k_++ % signals_every_ == 0) {
+      const Vec3 &sp = co.admittance.setpoint.position, &in = op_.intent();
+      const double row[] = {t, static_cast<double>(phase), F[0], F[1], F[2], co.stiffness[0], co.stiffness[2],
+                            co.damping[0], co.braking ? 1.0 : 0.0, co.tank.tank_energy, speed, ref.position.x(),
+                            ref.position.y(), ref.position.z(), sp.x(), sp.y(), sp.z(), x.x(), x.y(), x.z(),
+                            in.x(), in.y(), in.z()};
+      signals_->add_row(row, std::size(row));
+    }
+  }
+  /// signals.csv, shared with the run's result.
+  std::shared_ptr<const runtime::Recorder> signals() const noexcept { return signals_; }
+  const runtime::Recorder& trace() const noexcept { return trace_; }
+
+  int grasps_ = 0, releases_ = 0, rejoins_ = 0, rejoined_soft_ = 0, max_intervals_ = 0, interrupted_ = 0;
+  long unbraked_soft_ = 0, limited_draws_ = 0;
+  double min_tank_ = std::numeric_limits<double>::infinity();
+  double books_error_ = 0, spring_books_error_ = 0;  // J, largest over the periods
+  double peak_correcting_speed_ = 0, braking_time_ = 0;
+  double rejoin_time_max_ = 0;  // s, release to tracking, longest
+  Accumulator tcp_error_, setpoint_error_, after_error_;
+
+ private:
+  const Scenario& s_;
+  const CoachingStage& program_;
+  const CoachingOperator& op_;
+  const runtime::SimProbe& probe_;
+  double period_;
+  Vec6 nominal_k_;
+  double tank_floor_;  // δ, J
+  double last_tank_ = 0, release_time_ = -1;
+  bool have_tank_ = false;
+  long signals_every_, k_ = 0;
+  std::shared_ptr<runtime::Recorder> signals_;
+  runtime::Recorder trace_;
+};
+
+
+/// The EventLog's first controller fault events, as "name at t s, ...".
+std::string first_faults(const runtime::EventLog& events, std::size_t most) {
+  std::string kinds;
+  for (std::size_t i = 0, n = 0; i < events.size() && n < most; ++i)
+    if (std::strcmp(events[i].kind, CoachingStage::kFaultEvent) == 0)
+      kinds += fmt::format("{}{} at {:.3f} s", n++ ? ", " : "", events[i].detail, events[i].time);
+  return kinds;
+}
+
 }  // namespace
 
-CoachingRun simulate_coaching(const Scenario& s, bool progress) {
-  const auto t_start = std::chrono::steady_clock::now();
+CoachingRun simulate_coaching(const Scenario& s, bool progress, const std::vector<runtime::Stage*>& stages_before,
+                              const std::vector<runtime::Stage*>& stages_after, int worker_latency_periods) {
   const model::RobotDescription& robot = s.robot_description;
   const model::ToolDescription& tool = *s.tool_description;
   const CoachingScenario& c = s.coaching;
@@ -495,22 +360,28 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
   const NominalPath nominal(taught.rollout(period), c.path.lead_time, period);
   run.nominal = positions(taught.rollout(1.0 / c.record_rate));
 
-  // 2. The cell with the operator grasping at each correction.
+  // 2. The cell with the operator grasping at each correction. Wiring: the operator, the
+  // program (its joins built on the worker lane, synchronous here with the modelled latency),
+  // the ground truth.
   sim::HandBehaviour hand = s.operator_behaviour;
   hand.grasps.clear();
   for (const auto& corr : c.corrections) hand.grasps.emplace_back(corr.start, corr.end);
   sim::Cell cell(robot, tool, s.cell, true, hand);
-  CoachingProgram program(s, nominal, p_tcp_handle, period, run);
-  cell.add_controller(program);
-  ProgressBar bar(s.name, progress);
-  const long steps = std::lround(s.duration / cell.physics_dt());
-  for (long k = 0; k < steps; ++k) {
-    cell.step();
-    if (k % 400 == 0) bar.update(static_cast<double>(k) / static_cast<double>(steps));
-  }
-  bar.finish();
-  const double sim_time = cell.time();
-
+  runtime::SimRig rig(cell, period, worker_latency_periods);
+  CoachingOperator op(c, nominal, p_tcp_handle, period, rig.probe, rig.person);
+  CoachingStage program(s, nominal, period, rig.lane);
+  CoachingTruth truth(s, program, op, rig.probe, period);
+  rig.add(stages_before).add(op).add(program).add(truth).add(stages_after);
+  const runtime::SimRunStats stats =
+      run_with_progress(rig, robot.home, s.name, progress, s.duration, std::lround(s.duration / cell.physics_dt()), {}, 400);
+  const double sim_time = cell.time(), wall = stats.wall_time;
+  run.model_xml = cell.mjcf();
+  run.joins = program.joins();
+  std::vector<double>* traces[] = {&run.t,           &run.phase,     &run.force_x,     &run.force_y, &run.force_z,
+                                   &run.stiffness_x, &run.stiffness_z, &run.damping_x, &run.braking, &run.tank,
+                                   &run.speed,       &run.tank_stored, &run.tank_drawn};  // trace_channels() order
+  for (std::size_t i = 0; i < std::size(traces); ++i) *traces[i] = truth.trace().values(CoachingTruth::trace_channels()[i]);
+  run.signals = truth.signals();
   // 3. The record, its corrections, and the segmented re-encoding (sec. 4.5.1).
   const motion::TrajectoryRecord& rec = program.record();
   for (std::size_t i = 0; i < rec.size(); ++i) run.executed.push_back(rec.pose(i).position);
@@ -595,43 +466,38 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
     if (j.reach_time < 0) never_reached = true;
     reach = std::max(reach, j.reach_time);
   }
-  const double rejoin_max =
-      program.rejoin_times_.empty()
-          ? 0.0
-          : *std::max_element(program.rejoin_times_.begin(), program.rejoin_times_.end());
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const double rejoin_max = truth.rejoin_time_max_;
   const auto& nominal_k = c.controller.coaching.stiffness.nominal;
   auto& mv = run.metrics;
   mv = {
       {"corrections", "corrections configured", static_cast<double>(c.corrections.size()), ""},
       {"grasps_detected", "grasps detected (tracking/rejoining -> correcting)",
-       static_cast<double>(program.grasps_), ""},
+       static_cast<double>(truth.grasps_), ""},
       {"releases_detected", "releases detected (correcting -> rejoining)",
-       static_cast<double>(program.releases_), ""},
+       static_cast<double>(truth.releases_), ""},
       {"rejoins", "back to tracking at nominal stiffness (rejoining -> tracking)",
-       static_cast<double>(program.rejoins_), ""},
+       static_cast<double>(truth.rejoins_), ""},
       {"interrupted_rejoins", "rejoining phases ended by a new grasp (braking damper on)",
-       static_cast<double>(program.interrupted_), ""},
-      {"min_tank_energy_j", "lowest tank energy over every period", program.min_tank_, "J"},
+       static_cast<double>(truth.interrupted_), ""},
+      {"min_tank_energy_j", "lowest tank energy over every period", truth.min_tank_, "J"},
       {"tank_delta_j", "tank lower bound delta", run.tank_floor, "J"},
       {"tank_limited_draws",
        "periods whose stiffening draw the tank could not pay in full (eq. 4.27 plan unpaid)",
-       static_cast<double>(program.limited_draws_), ""},
+       static_cast<double>(truth.limited_draws_), ""},
       {"tank_books_error_j", "largest |T - T_prev - (stored - drawn)| over the periods",
-       program.books_error_, "J"},
+       truth.books_error_, "J"},
       {"spring_books_error_j",
        "largest |1/2 sum dk_i e_i^2 - drawn| over the periods (stiffness rise paid by the tank)",
-       program.spring_books_error_, "J"},
+       truth.spring_books_error_, "J"},
       {"stiffening_intervals_max", "most stiffening intervals after one release (eq. 4.27 steps)",
-       static_cast<double>(program.max_intervals_), ""},
+       static_cast<double>(truth.max_intervals_), ""},
       {"rejoin_time_max_s", "release to tracking, longest", rejoin_max, "s"},
       {"unbraked_soft_periods",
        "rejoining periods below nominal stiffness without the braking damper",
-       static_cast<double>(program.unbraked_soft_), ""},
+       static_cast<double>(truth.unbraked_soft_), ""},
       {"peak_correcting_speed", "peak TCP set-point speed while correcting",
-       program.peak_correcting_speed_, "m/s"},
-      {"braking_time_s", "time with the braking damper on while correcting", program.braking_time_,
+       truth.peak_correcting_speed_, "m/s"},
+      {"braking_time_s", "time with the braking damper on while correcting", truth.braking_time_,
        "s"},
       {"correction_size_mm",
        "largest distance of the executed path from the nominal one in a correction",
@@ -648,13 +514,13 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
       {"join_final_gap_mm", "joined path to retained path at its end, largest", 1e3 * final_gap,
        "mm"},
       {"tracking_tcp_error_max_mm", "TCP to reference while tracking, before anybody touches, max",
-       1e3 * program.tcp_error_.peak, "mm"},
+       1e3 * truth.tcp_error_.peak, "mm"},
       {"tracking_setpoint_error_max_mm",
        "set-point to reference while tracking, before anybody touches, max",
-       1e3 * program.setpoint_error_.peak, "mm"},
+       1e3 * truth.setpoint_error_.peak, "mm"},
       {"after_rejoin_tcp_error_max_mm",
        "TCP to reference while tracking after the last rejoin, max",
-       1e3 * program.after_error_.peak, "mm"},
+       1e3 * truth.after_error_.peak, "mm"},
       {"replan_shift_mm", "start and goal shift", 1e3 * c.replan.shift.norm(), "mm"},
       {"replan_fixed_deviation_mm",
        "segmented DMPs: correction segment from where it was taught (same time), max",
@@ -700,43 +566,43 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
 
   // Checks (acceptance of issue 5).
   const auto n_corr = static_cast<int>(c.corrections.size());
-  if (program.grasps_ != n_corr)
-    failed.push_back(fmt::format("{} grasps detected for {} corrections", program.grasps_, n_corr));
-  if (program.releases_ != n_corr)
+  if (truth.grasps_ != n_corr)
+    failed.push_back(fmt::format("{} grasps detected for {} corrections", truth.grasps_, n_corr));
+  if (truth.releases_ != n_corr)
     failed.push_back(
-        fmt::format("{} releases detected for {} corrections", program.releases_, n_corr));
+        fmt::format("{} releases detected for {} corrections", truth.releases_, n_corr));
   // Tank (T >= delta is the tank's own clamp, so it is reported, not checked): every period's
   // books close, the stiffness rise is what was paid for, and the eq. 4.27 plan was always paid.
   // 1e-9 J: the sums are of O(1 J) terms, each rounded to ~1e-16 J, over 1e4 periods at most.
-  if (program.books_error_ > kBooksTolerance)
+  if (truth.books_error_ > kBooksTolerance)
     failed.push_back(fmt::format("tank books off by {:.3g} J in a period (> {:g} J)",
-                                 program.books_error_, kBooksTolerance));
-  if (program.spring_books_error_ > kBooksTolerance)
+                                 truth.books_error_, kBooksTolerance));
+  if (truth.spring_books_error_ > kBooksTolerance)
     failed.push_back(fmt::format("stiffness rise and energy drawn differ by {:.3g} J (> {:g} J)",
-                                 program.spring_books_error_, kBooksTolerance));
-  if (program.limited_draws_ > 0)
+                                 truth.spring_books_error_, kBooksTolerance));
+  if (truth.limited_draws_ > 0)
     failed.push_back(fmt::format(
         "{} stiffening draws the tank could not pay in full (the eq. 4.27 plan was unpaid)",
-        program.limited_draws_));
+        truth.limited_draws_));
   // Stiffness back to nominal after every release, or the braking damper on until it is.
-  if (program.rejoined_soft_ > 0)
-    failed.push_back(fmt::format("{} rejoins below nominal stiffness", program.rejoined_soft_));
-  if (program.unbraked_soft_ > 0)
+  if (truth.rejoined_soft_ > 0)
+    failed.push_back(fmt::format("{} rejoins below nominal stiffness", truth.rejoined_soft_));
+  if (truth.unbraked_soft_ > 0)
     failed.push_back(
         fmt::format("{} rejoining periods below nominal stiffness without the braking damper",
-                    program.unbraked_soft_));
+                    truth.unbraked_soft_));
   // A run may end while the stiffness is still coming back, as long as the braking damper is on.
   const bool still_braking =
-      program.phase_ == CoachingPhase::rejoining && !run.braking.empty() &&
+      program.phase() == CoachingPhase::rejoining && !run.braking.empty() &&
       run.braking.back() > 0.5 &&
       !(program.controller().coaching().stiffness().stiffness().array() >= nominal_k.array()).all();
-  if (program.rejoins_ + program.interrupted_ + (still_braking ? 1 : 0) < program.releases_)
+  if (truth.rejoins_ + truth.interrupted_ + (still_braking ? 1 : 0) < truth.releases_)
     failed.push_back(fmt::format(
         "{} releases but only {} rejoins at nominal stiffness ({} interrupted by a grasp)",
-        program.releases_, program.rejoins_, program.interrupted_));
-  if (static_cast<int>(run.joins.size()) != program.releases_)
+        truth.releases_, truth.rejoins_, truth.interrupted_));
+  if (static_cast<int>(run.joins.size()) != truth.releases_)
     failed.push_back(
-        fmt::format("{} joined paths for {} releases", run.joins.size(), program.releases_));
+        fmt::format("{} joined paths for {} releases", run.joins.size(), truth.releases_));
   // The constraints of eq. 4.30 hold by construction (the solver assigns the first two samples);
   // the optimum itself is checked against the dense solve. Both solves are exact up to rounding
   // amplified by cond(I + eps D'D) <= 1 + 16 eps = 2.6e7 (eps = 2 at 0.3 s carried to 10 ms):
@@ -749,17 +615,14 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress) {
   if (never_reached || final_gap > c.join_tolerance)
     failed.push_back(fmt::format("a joined path ends {:.3f} mm from the retained path (> {:g} mm)",
                                  1e3 * final_gap, 1e3 * c.join_tolerance));
-  if (1e3 * program.tcp_error_.peak > c.max_tracking_error_mm)
+  if (1e3 * truth.tcp_error_.peak > c.max_tracking_error_mm)
     failed.push_back(fmt::format("tracking error {:.3f} mm > {:g} mm before the first grasp",
-                                 1e3 * program.tcp_error_.peak, c.max_tracking_error_mm));
-  if (program.controller().event_count() > 0) {
-    const auto& cc = program.controller();
-    std::string kinds;
-    for (std::size_t i = 0; i < cc.stored_events() && i < 5; ++i)
-      kinds += fmt::format("{}{} at {:.3f} s", i ? ", " : "",
-                           interaction::to_string(cc.event(i).event), cc.event(i).time);
-    failed.push_back(fmt::format("{} controller fault events ({})", cc.event_count(), kinds));
-  }
+                                 1e3 * truth.tcp_error_.peak, c.max_tracking_error_mm));
+  if (program.controller().event_count() > 0)
+    failed.push_back(fmt::format("{} controller fault events ({})", program.controller().event_count(),
+                                 first_faults(rig.events, 5)));
+  if (program.failed_joins() > 0)
+    failed.push_back(fmt::format("{} joined paths could not be built", program.failed_joins()));
   if (replanned) {
     if (1e3 * fixed_dev > c.replan.max_fixed_deviation_mm)
       failed.push_back(fmt::format("segmented replan moves the correction by {:.3f} mm (> {:g} mm)",
@@ -839,55 +702,16 @@ const char* kAxis[3] = {"x", "y", "z"};
 
 }  // namespace
 
+
 RunResult run_coaching(const Scenario& s, const RunOptions& o) {
-  const CoachingRun run = simulate_coaching(s, o.progress);
+  const CoachingRun run = simulate_coaching(s, o.progress, o.stages_before, o.stages_after, o.worker_latency_periods);
   RunResult r;
   r.scenario = s.name;
   r.metrics = run.metrics;
   r.failed_checks = run.failed_checks;
-  r.folder = make_run_folder(o.runs_root, s.name);
-  YAML::Emitter cfg;
-  cfg << s.resolved();
-  write_text_file(r.folder / "config.yaml",
-                  std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
-  write_text_file(r.folder / "summary.json", r.to_json().dump(2) + "\n");
-
-  // signals.csv at the scenario's record rate.
-  SignalLog log(
-      {"t",           "phase",     "force_x",    "force_y",     "force_z",    "stiffness_x",
-       "stiffness_z", "damping_x", "braking",    "tank_energy", "speed",      "ref_x",
-       "ref_y",       "ref_z",     "setpoint_x", "setpoint_y",  "setpoint_z", "tcp_x",
-       "tcp_y",       "tcp_z",     "intent_x",   "intent_y",    "intent_z"},
-      run.t.size() / 2 + 2);
-  const long every = std::max(1L, std::lround(s.controller_rate / s.record_rate));
-  for (std::size_t i = 0; i < run.t.size(); i += static_cast<std::size_t>(every)) {
-    log.new_row();
-    const double row[] = {run.t[i],
-                          run.phase[i],
-                          run.force_x[i],
-                          run.force_y[i],
-                          run.force_z[i],
-                          run.stiffness_x[i],
-                          run.stiffness_z[i],
-                          run.damping_x[i],
-                          run.braking[i],
-                          run.tank[i],
-                          run.speed[i],
-                          run.reference[i].x(),
-                          run.reference[i].y(),
-                          run.reference[i].z(),
-                          run.setpoint[i].x(),
-                          run.setpoint[i].y(),
-                          run.setpoint[i].z(),
-                          run.tcp[i].x(),
-                          run.tcp[i].y(),
-                          run.tcp[i].z(),
-                          run.intent[i].x(),
-                          run.intent[i].y(),
-                          run.intent[i].z()};
-    for (std::size_t k = 0; k < std::size(row); ++k) log.set(k, row[k]);
-  }
-  log.write_csv(r.folder / "signals.csv");
+  r.folder = start_run_folder(o, s, run.model_xml);
+  write_summary(r);
+  run.signals->write_csv(r.folder / "signals.csv");
 
   // Shaded: correcting (phase 1); the rejoining phases are in the phase trace.
   std::vector<std::pair<double, double>> bands;
@@ -1008,21 +832,11 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
                          {}}));
     figures.push_back("baseline.svg");
   }
-  std::vector<Metric> table;
-  for (const auto& m : r.metrics) table.push_back({m.label, m.value, m.unit});
-  std::string text = s.description;
-  text += r.passed() ? "\n\nAll checks passed." : "\n\nFailed checks:";
-  for (const auto& f : r.failed_checks) text += "\n- " + f;
-  write_report_html(
-      r.folder / "report.html",
-      render_report_html(
-          "Tandem run: " + s.name, table,
-          {{"Run", text + "\n\nFiles: signals.csv, config.yaml, summary.json.", {}},
-           {"Coaching",
-            "As thesis figs. 4.4-4.9: force, stiffness, braking damper, tank; joined paths; taught "
-            "and "
-            "modified paths; new start and goal; manual correction vs repulsive term.",
-            figures}}));
+  write_run_report(r, s.description, "Files: signals.csv, config.yaml, summary.json, model.xml.",
+                   {{"Coaching",
+                     "As thesis figs. 4.4-4.9: force, stiffness, braking damper, tank; joined paths; taught and "
+                     "modified paths; new start and goal; manual correction vs repulsive term.",
+                     figures}});
   return r;
 }
 

@@ -16,26 +16,16 @@
 ///     is compared with the DMP obstacle coupling term (Hoffmann 2009, sec. 4.6.4).
 /// Plots as thesis figs. 4.4-4.9 go to the run folder; checks are asserted (failed_checks).
 
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "tandem/app/coaching_paths.hpp"
 #include "tandem/app/scenario_runner.hpp"
 #include "tandem/core/types.hpp"
+#include "tandem/runtime/recorder.hpp"
 
 namespace tandem::app {
-
-/// One joined path (eq. 4.30), for plots and checks.
-struct CoachingJoin {
-  double t_release = 0;            ///< s
-  Pose release, release_prev;      ///< y_cr[N], y_cr[N−1] (set-points, join_period apart)
-  Pose corresponding;              ///< x_d(t_release) on the old path
-  std::vector<Pose> joined;        ///< y_opt, samples join_period apart from t_release
-  std::vector<Pose> retained;      ///< y_rtn, the same times on the old path
-  double constraint_residual = 0;  ///< max over both constraints and the 6 coordinates (m, rad)
-  double dense_deviation = 0;      ///< max |y_opt − dense KKT solve of eq. 4.30| (m, rad)
-  double reach_time = -1;          ///< s after t_release from which y_opt stays within join_tolerance of y_rtn (−1: never)
-  double final_gap = 0;            ///< m: |y_opt − y_rtn| at the last sample
-};
 
 /// Everything a coaching run measured (what run_coaching writes, and what tests read).
 struct CoachingRun {
@@ -46,7 +36,8 @@ struct CoachingRun {
   std::vector<double> t, phase, force_x, force_y, force_z, stiffness_x, stiffness_z, damping_x, braking,
       tank, speed;
   std::vector<double> tank_stored, tank_drawn;  ///< J stored into / drawn from the tank each period
-  std::vector<Vec3> reference, setpoint, tcp, intent;
+  std::shared_ptr<const runtime::Recorder> signals;  ///< signals.csv, at the record rate
+  std::string model_xml;                             ///< the cell's MuJoCo model
   // paths (world positions)
   std::vector<Vec3> nominal;            ///< the DMP rollout of the taught path
   std::vector<Vec3> executed;           ///< the trajectory record (measured TCP)
@@ -61,8 +52,11 @@ struct CoachingRun {
   double metric(const std::string& key) const;  ///< throws std::out_of_range
 };
 
-/// Simulates the scenario and evaluates it; nothing is written.
-CoachingRun simulate_coaching(const Scenario& s, bool progress = false);
+/// Simulates the scenario and evaluates it; nothing is written. The stages run before and after
+/// the runner's own each period (tests); joins take worker_latency_periods on the worker lane.
+CoachingRun simulate_coaching(const Scenario& s, bool progress = false,
+                              const std::vector<runtime::Stage*>& stages_before = {},
+                              const std::vector<runtime::Stage*>& stages_after = {}, int worker_latency_periods = 0);
 
 /// simulate_coaching() plus the run folder (config, model, signals.csv, summary, plots, report).
 RunResult run_coaching(const Scenario& s, const RunOptions& o);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "tandem/app/coaching_runner.hpp"
 #include "tandem/app/guiding_runner.hpp"
 #include "tandem/app/scenario_runner.hpp"
 #include "tandem/app/walkthrough_runner.hpp"
@@ -97,6 +98,25 @@ TEST(RealTimeStages, GuidingAllocatesNothingOverThePushTask) {
   const GuidingRun run = simulate_guiding(s, false, {&open}, {&close});
   EXPECT_GT(a.last_time, 10.0);
   EXPECT_GT(run.metrics.adaptations, 0) << "the adaptation ran";
+  EXPECT_EQ(a.allocations, 0) << a.periods_allocating << " of " << a.periods
+                              << " periods allocated, the first at t = " << a.first_time << " s";
+}
+
+// The coaching stages (the operator, the coaching cycle with its state machine and trajectory
+// record, the ground-truth bookkeeping and both recorders) over the whole of coaching-single
+// (8.3 s simulated: tracking, a grasp, the correction, the release whose joined path the worker
+// lane builds, the rejoin while the tank restores the stiffness, tracking to the end).
+TEST(RealTimeStages, CoachingAllocatesNothingOverTheRunIncludingAReleaseAndItsJoin) {
+  if (!MallocGuard::counting()) GTEST_SKIP() << "allocations cannot be counted in this build";
+  AllocationCount a;
+  OpenGuard open(a);
+  CloseGuard close(a);
+  const Scenario s = load_scenario(model::data_dir() / "scenarios/coaching-single.yaml");
+  const CoachingRun run = simulate_coaching(s, false, {&open}, {&close});
+  EXPECT_GT(a.last_time, s.duration - 0.01) << "the whole scenario";
+  EXPECT_GE(run.metric("releases_detected"), 1) << "a release";
+  EXPECT_GT(run.metric("join_reach_time_max_s"), 0.0) << "its joined path was built and reached the old path";
+  EXPECT_GE(run.metric("rejoins"), 1) << "and the robot rejoined";
   EXPECT_EQ(a.allocations, 0) << a.periods_allocating << " of " << a.periods
                               << " periods allocated, the first at t = " << a.first_time << " s";
 }
