@@ -1,26 +1,27 @@
 #include "tandem/app/excitation_runner.hpp"
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
 
-#include "tandem/app/csv_log.hpp"
-#include "tandem/app/report_html.hpp"
-#include "tandem/app/run_folder.hpp"
-#include "tandem/app/svg_plot.hpp"
+#include "tandem/app/run_output.hpp"
+#include "tandem/app/sim_run.hpp"
 #include "tandem/interaction/contact_sensing.hpp"
+#include "tandem/runtime/sim_rig.hpp"
 #include "tandem/sim/cell.hpp"
 
 namespace tandem::app {
 
 namespace {
 
-/// Joint set-points: each joint a sine of its own frequency (incommensurate, so the motion
-/// visits many orientations and accelerations), faded in and out over 1 s.
-class ExcitationProgram : public sim::CellController {
+/// The excitation as one 1 kHz stage: joint set-points, each joint a sine of its own frequency
+/// (incommensurate, so the motion visits many orientations and accelerations), faded in and out
+/// over 1 s; the F/T readings with the estimated sensor motion are kept (reserved for the run).
+/// The robot only through the cycle's measurement and command.
+class ExcitationStage : public runtime::Stage {
  public:
-  ExcitationProgram(const Scenario& s, double period)
+  ExcitationStage(const Scenario& s, double period)
       : robot_(s.robot_description), duration_(s.excitation.duration), period_(period),
         sensing_(robot_, *s.tool_description, s.excitation.sensing) {
     const int n = robot_.dof();
@@ -36,23 +37,23 @@ class ExcitationProgram : public sim::CellController {
     }
     samples_.reserve(static_cast<std::size_t>(duration_ / period) + 8);
   }
-  double period() const override { return period_; }
-  void tick(sim::Cell& cell) override {
-    const double t = cell.time();
+  const char* name() const noexcept override { return "excitation"; }
+  void update(runtime::Cycle& c) noexcept override {
+    const double t = c.time;
+    const runtime::DriverMeasurement& m = *c.measurement;
     const double fade = std::clamp(std::min(t, duration_ - t), 0.0, 1.0);
     const double env = fade * fade * (3 - 2 * fade);
     JointVec q = robot_.home;
     for (int i = 0; i < robot_.dof(); ++i) q[i] += env * amp_[i] * std::sin(2 * M_PI * freq_[i] * t);
-    cell.command_joint_positions(q);
-    const sim::RobotState st = cell.read_joint_state();
+    c.command->q_set = q;
     if (first_) {
-      sensing_.reset(st.q);
+      sensing_.reset(m.q);
       first_ = false;
     }
     interaction::ContactReading r;
-    const Status s = sensing_.update(st.q, cell.read_ft(), true, period_, r);
+    const Status s = sensing_.update(m.q, m.ft, m.ft_valid, period_, r);
     // Skip the estimator's first 0.2 s.
-    if (t > 0.2 && usable(s)) samples_.push_back({cell.read_ft(), r.motion});
+    if (t > 0.2 && usable(s) && samples_.size() < samples_.capacity()) samples_.push_back({m.ft, r.motion});
   }
   const std::vector<interaction::ToolIdentificationSample>& samples() const { return samples_; }
 
@@ -93,11 +94,13 @@ RunResult run_excitation(const Scenario& s, const RunOptions& o) {
   const auto& robot = s.robot_description;
   const auto& tool = *s.tool_description;
   sim::Cell cell(robot, tool, s.cell);
-  ExcitationProgram program(s, 1.0 / s.controller_rate);
-  cell.add_controller(program);
-  const auto t0 = std::chrono::steady_clock::now();
-  cell.run_for(s.excitation.duration);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double period = 1.0 / s.controller_rate;
+  runtime::SimRig rig(cell, period);
+  ExcitationStage program(s, period);
+  rig.add(o.stages_before).add(program).add(o.stages_after);
+  const double wall = run_with_progress(rig, robot.home, s.name, o.progress, s.excitation.duration,
+                                        std::lround(s.excitation.duration / cell.physics_dt()))
+                          .wall_time;
 
   const interaction::ToolFit fit = interaction::identify_tool(program.samples());
   double true_mass;
@@ -123,18 +126,11 @@ RunResult run_excitation(const Scenario& s, const RunOptions& o) {
     r.failed_checks.push_back(fmt::format("COM error {:.2f} mm > {:g} mm", com_err, s.excitation.max_com_error_mm));
   if (fit.rank < 16) r.failed_checks.push_back(fmt::format("poor excitation: regressor rank {} < 16", fit.rank));
 
-  r.folder = make_run_folder(o.runs_root, s.name);
-  YAML::Emitter cfg;
-  cfg << s.resolved();
-  write_text_file(r.folder / "config.yaml", std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
-  write_text_file(r.folder / "model.xml", cell.mjcf());
-  interaction::write_identification_log(r.folder / "identification.csv", program.samples(), 1.0 / s.controller_rate);
-  write_text_file(r.folder / "summary.json", r.to_json().dump(2) + "\n");
-  std::vector<Metric> table;
-  for (const auto& m : r.metrics) table.push_back({m.label, m.value, m.unit});
-  std::string text = s.description + "\n\nTool: " + tool.description + ". identification.csv is the log; `tandem identify-tool identification.csv` fits it again.";
-  for (const auto& f : r.failed_checks) text += "\n- check failed: " + f;
-  write_report_html(r.folder / "report.html", render_report_html("Tandem run: " + s.name, table, {{"Run", text, {}}}));
+  r.folder = start_run_folder(o, s, cell.mjcf());
+  interaction::write_identification_log(r.folder / "identification.csv", program.samples(), period);
+  write_summary(r);
+  write_run_report(r, s.description + "\n\nTool: " + tool.description,
+                   "identification.csv is the log; `tandem identify-tool identification.csv` fits it again.", {});
   return r;
 }
 
