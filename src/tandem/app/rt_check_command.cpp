@@ -100,18 +100,18 @@ int run_rt_check(const RtCheckOptions& o) {
 }
 
 namespace {
-struct Cli {
+struct RtCheckCli {
   CLI::App* cmd = nullptr;
   RtCheckOptions o;
 };
-Cli& cli_state() {
-  static Cli c;
+RtCheckCli& rt_check_cli_state() {
+  static RtCheckCli c;
   return c;
 }
 }  // namespace
 
 void add_rt_check_command(CLI::App& cli) {
-  Cli& c = cli_state();
+  RtCheckCli& c = rt_check_cli_state();
   c.cmd = cli.add_subcommand(
       "rt-check",
       "measure how well this machine keeps a real-time loop: the real-time executor with a fake\n"
@@ -132,7 +132,7 @@ void add_rt_check_command(CLI::App& cli) {
 }
 
 std::optional<int> run_rt_check_command() {
-  Cli& c = cli_state();
+  RtCheckCli& c = rt_check_cli_state();
   if (c.cmd == nullptr || !*c.cmd) return std::nullopt;
   return run_rt_check(c.o);
 }
