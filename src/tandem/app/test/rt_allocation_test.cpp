@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "tandem/app/coaching_runner.hpp"
+#include "tandem/app/excitation_runner.hpp"
 #include "tandem/app/guiding_runner.hpp"
 #include "tandem/app/scenario_runner.hpp"
 #include "tandem/app/walkthrough_runner.hpp"
@@ -117,6 +118,21 @@ TEST(RealTimeStages, CoachingAllocatesNothingOverTheRunIncludingAReleaseAndItsJo
   EXPECT_GE(run.metric("releases_detected"), 1) << "a release";
   EXPECT_GT(run.metric("join_reach_time_max_s"), 0.0) << "its joined path was built and reached the old path";
   EXPECT_GE(run.metric("rejoins"), 1) << "and the robot rejoined";
+  EXPECT_EQ(a.allocations, 0) << a.periods_allocating << " of " << a.periods
+                              << " periods allocated, the first at t = " << a.first_time << " s";
+}
+
+// The tool-excitation stage (multi-sine set-points, contact sensing, the identification samples
+// into their reserved buffer) over the whole excitation.
+TEST(RealTimeStages, ToolExcitationAllocatesNothingOverTheRun) {
+  if (!MallocGuard::counting()) GTEST_SKIP() << "allocations cannot be counted in this build";
+  AllocationCount a;
+  OpenGuard open(a);
+  CloseGuard close(a);
+  const Scenario s = load_scenario(model::data_dir() / "scenarios/tool-excitation.yaml");
+  const RunResult r = run_excitation(s, guarded(open, close, "tandem_rt_allocation_excitation"));
+  EXPECT_GT(a.last_time, s.excitation.duration - 0.01) << "the whole excitation";
+  EXPECT_GT(r.metric("samples"), 0.9 * s.excitation.duration * s.controller_rate) << "samples were kept";
   EXPECT_EQ(a.allocations, 0) << a.periods_allocating << " of " << a.periods
                               << " periods allocated, the first at t = " << a.first_time << " s";
 }
