@@ -61,11 +61,16 @@ void CoachingStage::update(runtime::Cycle& c) noexcept {
     join_.reset();
   }
   // The reference: the joined path after a release (it is the new path to track, to its end:
-  // no jump where it meets the retained path), else the old (nominal) path. Until the worker
-  // lane has built the join, the old path.
+  // no jump where it meets the retained path), else the old (nominal) path. While the worker
+  // lane builds the join (only with a modelled latency), the release point at rest, where the
+  // joined path starts.
   bool on_path = true;
   const JoinedReference* joined = join_.done() && join_.reference ? &*join_.reference : nullptr;
-  if (joined && t <= joined->end_time() && phase_ != CoachingPhase::correcting) {
+  if ((pending_.set || join_.busy()) && phase_ != CoachingPhase::correcting) {
+    ref_ = interaction::CoachingReference{};
+    ref_.pose = pending_.set ? pending_.release : join_.release;
+    on_path = false;
+  } else if (joined && t <= joined->end_time() && phase_ != CoachingPhase::correcting) {
     ref_ = joined->at(t);
     on_path = t >= join_.reach_at;
   } else {

@@ -3,6 +3,7 @@
 // longer than the pause, so only then does the run change (the playback starts later).
 #include <gtest/gtest.h>
 
+#include "tandem/app/coaching_runner.hpp"
 #include "tandem/app/walkthrough_runner.hpp"
 #include "tandem/model/data_paths.hpp"
 
@@ -35,6 +36,29 @@ TEST(WorkerLatency, APlaybackBuiltWithinThePauseLeavesTheRunUnchanged) {
   EXPECT_EQ(beyond.metric("taught_samples"), now.metric("taught_samples"));
   EXPECT_EQ(beyond.metric("playback_duration_s"), now.metric("playback_duration_s"));
   EXPECT_NEAR(beyond.metric("playback_path_error_rms_mm"), now.metric("playback_path_error_rms_mm"), 0.01);
+}
+
+// The coaching stage builds the joined path of a release on the worker lane. With latency 0 it
+// is ready in the next period, the one in which the runner that built it in the tick first
+// tracked it (so the golden summaries are those from before the port); with a longer latency
+// the robot holds the release point until the join is ready and then rejoins along it
+// (100 periods: every check passes; the TCP after the rejoin was 0.030 mm off the path with 0,
+// 1.082 mm with 100, measured on this machine).
+TEST(WorkerLatency, AJoinBuiltLaterIsTheSameJoinAndTheRobotStillRejoins) {
+  const Scenario s = load_scenario(model::data_dir() / "scenarios/coaching-single.yaml");
+  const CoachingRun now = simulate_coaching(s, false, {}, {}, 0);
+  const CoachingRun later = simulate_coaching(s, false, {}, {}, 100);
+  for (const auto& f : later.failed_checks) ADD_FAILURE() << f;
+  ASSERT_EQ(now.joins.size(), 1u);
+  ASSERT_EQ(later.joins.size(), 1u);
+  // Built from the same release (up to then the runs are the same), so the same path.
+  EXPECT_EQ(later.joins[0].t_release, now.joins[0].t_release);
+  EXPECT_EQ(later.joins[0].joined.size(), now.joins[0].joined.size());
+  EXPECT_EQ((later.joins[0].joined.back().position - now.joins[0].joined.back().position).norm(), 0.0);
+  EXPECT_EQ(later.metric("rejoins"), 1);
+  // The latency is modelled: the reference waits at the release point and then takes up the
+  // join where it is by then, so the robot tracks less closely (still within the checks above).
+  EXPECT_GT(later.metric("after_rejoin_tcp_error_max_mm"), now.metric("after_rejoin_tcp_error_max_mm"));
 }
 
 }  // namespace
