@@ -29,7 +29,8 @@ CoachingReference NominalPath::at(double t) const noexcept {
   r.pose.position = a.position + f * (b.position - a.position);
   r.pose.orientation = quat_slerp(a.orientation, b.orientation, f);
   r.velocity = (1 - f) * traj_.velocity[i].vector() + f * traj_.velocity[i + 1].vector();
-  r.acceleration = (1 - f) * traj_.acceleration[i].vector() + f * traj_.acceleration[i + 1].vector();
+  r.acceleration =
+      (1 - f) * traj_.acceleration[i].vector() + f * traj_.acceleration[i + 1].vector();
   return r;
 }
 
@@ -62,8 +63,9 @@ CoachingReference JoinedReference::at(double t) const noexcept {
   return r;
 }
 
-std::optional<CoachingJoin> join_at_release(const NominalPath& nominal, const CoachingScenario& c, double t,
-                                            const Pose& release, const Pose& release_prev) {
+std::optional<CoachingJoin> join_at_release(const NominalPath& nominal, const CoachingScenario& c,
+                                            double t, const Pose& release,
+                                            const Pose& release_prev) {
   const double dt = c.join_period;
   const double end = nominal.end_time() + std::max(0.0, c.path.tail_time - 0.2);
   const auto n = static_cast<std::size_t>(std::floor((end - t) / dt)) + 1;
@@ -73,7 +75,8 @@ std::optional<CoachingJoin> join_at_release(const NominalPath& nominal, const Co
   j.release = release;
   j.release_prev = release_prev;
   j.corresponding = nominal.pose(t);
-  for (std::size_t i = 0; i < n; ++i) j.retained.push_back(nominal.pose(t + dt * static_cast<double>(i)));
+  for (std::size_t i = 0; i < n; ++i)
+    j.retained.push_back(nominal.pose(t + dt * static_cast<double>(i)));
   motion::PathJoinParams jp = c.join;
   jp.epsilon = motion::equivalent_epsilon(c.join.epsilon, c.join_period_ref, dt);
   j.joined = motion::join_pose_path(j.retained, j.release_prev, j.release, jp);
@@ -86,8 +89,8 @@ std::optional<CoachingJoin> join_at_release(const NominalPath& nominal, const Co
   };
   const Vec6 y1 = coords(j.joined[0]), y2 = coords(j.joined[1]);
   const Vec6 cr_n = coords(j.release), cr_n1 = coords(j.release_prev);
-  j.constraint_residual =
-      std::max((y1 - cr_n).cwiseAbs().maxCoeff(), ((cr_n1 - cr_n) - (y1 - y2)).cwiseAbs().maxCoeff());
+  j.constraint_residual = std::max((y1 - cr_n).cwiseAbs().maxCoeff(),
+                                   ((cr_n1 - cr_n) - (y1 - y2)).cwiseAbs().maxCoeff());
   auto gap = [&](std::size_t i) {
     return std::max((j.joined[i].position - j.retained[i].position).norm(),
                     orientation_error(j.retained[i].orientation, j.joined[i].orientation).norm());

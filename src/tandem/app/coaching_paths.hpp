@@ -22,8 +22,9 @@ struct CoachingJoin {
   std::vector<Pose> retained;      ///< y_rtn, the same times on the old path
   double constraint_residual = 0;  ///< max over both constraints and the 6 coordinates (m, rad)
   double dense_deviation = 0;      ///< max |y_opt − dense KKT solve of eq. 4.30| (m, rad)
-  double reach_time = -1;          ///< s after t_release from which y_opt stays within join_tolerance of y_rtn (−1: never)
-  double final_gap = 0;            ///< m: |y_opt − y_rtn| at the last sample
+  double reach_time =
+      -1;  ///< s after t_release from which y_opt stays within join_tolerance of y_rtn (−1: never)
+  double final_gap = 0;  ///< m: |y_opt − y_rtn| at the last sample
 };
 
 /// The nominal path: the pose DMP's rollout at the control period, in scenario time (the path
@@ -61,7 +62,8 @@ class JoinedReference {
 /// point on, join_period apart, up to the nominal path's end plus tail_time − 0.2 s; with its
 /// constraint residual, reach time and final gap. Empty when released at the very end (fewer
 /// than 3 samples: the old path's goal is the reference). Allocates.
-std::optional<CoachingJoin> join_at_release(const NominalPath& nominal, const CoachingScenario& c, double t,
-                                            const Pose& release, const Pose& release_prev);
+std::optional<CoachingJoin> join_at_release(const NominalPath& nominal, const CoachingScenario& c,
+                                            double t, const Pose& release,
+                                            const Pose& release_prev);
 
 }  // namespace tandem::app

@@ -5,8 +5,8 @@
 #include <cstring>
 #include <limits>
 
-#include <Eigen/LU>
 #include <fmt/format.h>
+#include <Eigen/LU>
 
 #include "tandem/app/coaching_stage.hpp"
 #include "tandem/app/polyline_distance.hpp"
@@ -63,8 +63,8 @@ double dense_join_deviation(const CoachingJoin& j, double eps) {
       for (int b = 0; b < 3; ++b) K(c[a], c[b]) += 2.0 * eps * d[a] * d[b];
   }
   K.topLeftCorner(n, n).diagonal().array() += 2.0;
-  K(n, 0) = K(0, n) = 1.0;                    // y[0] = y_cr[N]
-  K(n + 1, 0) = K(0, n + 1) = 1.0;            // y[0] − y[1] = y_cr[N−1] − y_cr[N]
+  K(n, 0) = K(0, n) = 1.0;          // y[0] = y_cr[N]
+  K(n + 1, 0) = K(0, n + 1) = 1.0;  // y[0] − y[1] = y_cr[N−1] − y_cr[N]
   K(n + 1, 1) = K(1, n + 1) = -1.0;
   MatX rhs(n + 2, 6);
   for (Eigen::Index i = 0; i < n; ++i)
@@ -153,16 +153,20 @@ double clearance(const std::vector<Vec3>& path, const Vec3& o, double r) {
   return c;
 }
 
-
 /// The simulated operator as a stage: along the nominal path plus the correction offset while
 /// grasping; the hand hovers at the handle otherwise (so that a grasp starts where the handle
 /// is). Grasping, the person moves the hand on with the path from where the handle was at the
 /// grasp, plus the correction offset (so the intent is continuous at the grasp).
 class CoachingOperator : public runtime::Stage {
  public:
-  CoachingOperator(const CoachingScenario& c, const NominalPath& nominal, const Vec3& p_tcp_handle, double period,
-                   const runtime::SimProbe& probe, runtime::SimPerson& person)
-      : c_(c), nominal_(nominal), p_tcp_handle_(p_tcp_handle), period_(period), probe_(probe), person_(person) {}
+  CoachingOperator(const CoachingScenario& c, const NominalPath& nominal, const Vec3& p_tcp_handle,
+                   double period, const runtime::SimProbe& probe, runtime::SimPerson& person)
+      : c_(c),
+        nominal_(nominal),
+        p_tcp_handle_(p_tcp_handle),
+        period_(period),
+        probe_(probe),
+        person_(person) {}
   const char* name() const noexcept override { return "coaching_operator"; }
   void update(runtime::Cycle& cy) noexcept override {
     const double t = cy.time;
@@ -174,7 +178,9 @@ class CoachingOperator : public runtime::Stage {
       active_ = now;
       if (now) grasp_handle_ = probe_.handle_position() - nominal_.pose(t) * p_tcp_handle_;
     }
-    if (now) intent = nominal_.pose(t) * p_tcp_handle_ + grasp_handle_ + now->offset * correction_profile(*now, t);
+    if (now)
+      intent = nominal_.pose(t) * p_tcp_handle_ + grasp_handle_ +
+               now->offset * correction_profile(*now, t);
     const Vec3 v_intent = have_intent_ ? Vec3((intent - intent_) / period_) : Vec3::Zero();
     intent_ = intent;
     have_intent_ = true;
@@ -210,19 +216,25 @@ class CoachingTruth : public runtime::Stage {
         nominal_k_(s.coaching.controller.coaching.stiffness.nominal),
         tank_floor_(s.coaching.controller.coaching.stiffness.tank.min_energy),
         signals_every_(std::max(1L, std::lround(s.controller_rate / s.record_rate))),
-        signals_(std::make_shared<runtime::Recorder>(std::vector<std::string>{"t", "phase", "force_x", "force_y", "force_z", "stiffness_x", "stiffness_z", "damping_x",
-                  "braking", "tank_energy", "speed", "ref_x", "ref_y", "ref_z", "setpoint_x", "setpoint_y",
-                  "setpoint_z", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z"},
-                 periods(s, period) / static_cast<std::size_t>(signals_every_) + 2)),
+        signals_(std::make_shared<runtime::Recorder>(
+            std::vector<std::string>{"t",          "phase",       "force_x",     "force_y",
+                                     "force_z",    "stiffness_x", "stiffness_z", "damping_x",
+                                     "braking",    "tank_energy", "speed",       "ref_x",
+                                     "ref_y",      "ref_z",       "setpoint_x",  "setpoint_y",
+                                     "setpoint_z", "tcp_x",       "tcp_y",       "tcp_z",
+                                     "intent_x",   "intent_y",    "intent_z"},
+            periods(s, period) / static_cast<std::size_t>(signals_every_) + 2)),
         trace_(trace_channels(), periods(s, period)) {}
   const char* name() const noexcept override { return "coaching_truth"; }
 
   static std::size_t periods(const Scenario& s, double period) {
     return static_cast<std::size_t>(s.duration / period) + 16;
   }
+  static constexpr std::size_t kSharedChannels = 11;  // t ... speed, in both recordings
   static std::vector<std::string> trace_channels() {
-    return {"t", "phase", "force_x", "force_y", "force_z", "stiffness_x", "stiffness_z", "damping_x",
-            "braking", "tank", "speed", "tank_stored", "tank_drawn"};
+    return {"t",           "phase",       "force_x",   "force_y", "force_z",
+            "stiffness_x", "stiffness_z", "damping_x", "braking", "tank",
+            "speed",       "tank_stored", "tank_drawn"};
   }
 
   void update(runtime::Cycle& cy) noexcept override {
@@ -246,7 +258,8 @@ class CoachingTruth : public runtime::Stage {
     min_tank_ = std::min(min_tank_, co.tank.tank_energy);
     // The tank's books: T changes by exactly what was stored minus what was drawn.
     if (have_tank_)
-      books_error_ = std::max(books_error_, std::abs(co.tank.tank_energy - last_tank_ - (co.tank.stored - co.tank.drawn)));
+      books_error_ = std::max(books_error_, std::abs(co.tank.tank_energy - last_tank_ -
+                                                     (co.tank.stored - co.tank.drawn)));
     last_tank_ = co.tank.tank_energy;
     have_tank_ = true;
     // A draw the tank could not pay in full gives T − δ and leaves T at δ (energy_tank.hpp): the
@@ -255,51 +268,65 @@ class CoachingTruth : public runtime::Stage {
     // rate at the present error still asks for energy: those count too. T ≥ δ itself is the
     // tank's clamp and proves nothing; this count can be non-zero.
     const bool at_floor = co.tank.tank_energy - tank_floor_ <= kTankFloorRounding;
-    const bool asks = co.tank.stiffening && !co.tank.waiting && co.tank.rate.dot(co.error.cwiseAbs2()) > 0.0;
+    const bool asks =
+        co.tank.stiffening && !co.tank.waiting && co.tank.rate.dot(co.error.cwiseAbs2()) > 0.0;
     if (at_floor && (co.tank.drawn > 0.0 || asks)) ++limited_draws_;
     // The spring's books: what the stiffness rise of this period puts into the spring at the
     // period's error, ½ Σ Δk_i x̃_i² (eq. 4.25), is what was drawn. Not in a period with a grasp or
     // release (soften() lowers K_d after the update).
     if (!co.events.grasped && !co.events.released) {
       const Vec6 dk = (co.tank.stiffness - co.stiffness).cwiseMax(0.0);
-      spring_books_error_ = std::max(spring_books_error_, std::abs(0.5 * dk.dot(co.error.cwiseAbs2()) - co.tank.drawn));
+      spring_books_error_ = std::max(spring_books_error_,
+                                     std::abs(0.5 * dk.dot(co.error.cwiseAbs2()) - co.tank.drawn));
     }
     const bool soft = !(co.stiffness.array() >= nominal_k_.array()).all();
     if (before == CoachingPhase::rejoining && soft && !co.braking) ++unbraked_soft_;
     if (before == CoachingPhase::correcting) {
-      peak_correcting_speed_ = std::max(peak_correcting_speed_, co.admittance.velocity.head<3>().norm());
+      peak_correcting_speed_ =
+          std::max(peak_correcting_speed_, co.admittance.velocity.head<3>().norm());
       if (co.braking) braking_time_ += period_;
     }
     max_intervals_ = std::max(max_intervals_, co.tank.intervals);
     const Vec3 x = probe_.tcp_pose().position;
     const Pose& ref = program_.reference().pose;
-    if (grasps_ == 0 && !probe_.grasping() && t > s_.coaching.path.lead_time) {  // nobody touches yet
+    if (grasps_ == 0 && !probe_.grasping() &&
+        t > s_.coaching.path.lead_time) {  // nobody touches yet
       tcp_error_.add((x - ref.position).norm());
       setpoint_error_.add((co.admittance.setpoint.position - ref.position).norm());
     }
-    if (grasps_ > 0 && grasps_ == rejoins_ && phase == CoachingPhase::tracking && !probe_.grasping())
+    if (grasps_ > 0 && grasps_ == rejoins_ && phase == CoachingPhase::tracking &&
+        !probe_.grasping())
       after_error_.add((x - ref.position).norm());
 
     const Vec6& F = out.sensing.wrench_tcp_W;
-    const double speed = co.admittance.velocity.head<3>().norm();
-    const double trace[] = {t, static_cast<double>(phase), F[0], F[1], F[2], co.stiffness[0], co.stiffness[2],
-                            co.damping[0], co.braking ? 1.0 : 0.0, co.tank.tank_energy, speed, co.tank.stored,
+    const double trace[] = {t,
+                            static_cast<double>(phase),
+                            F[0],
+                            F[1],
+                            F[2],
+                            co.stiffness[0],
+                            co.stiffness[2],
+                            co.damping[0],
+                            co.braking ? 1.0 : 0.0,
+                            co.tank.tank_energy,
+                            co.admittance.velocity.head<3>().norm(),
+                            co.tank.stored,
                             co.tank.drawn};
     trace_.add_row(trace, std::size(trace));
-    if (k_++ % signals_every_ == 0) {
-      const Vec3 &sp = co.admittance.setpoint.position, &in = op_.intent();
-      const double row[] = {t, static_cast<double>(phase), F[0], F[1], F[2], co.stiffness[0], co.stiffness[2],
-                            co.damping[0], co.braking ? 1.0 : 0.0, co.tank.tank_energy, speed, ref.position.x(),
-                            ref.position.y(), ref.position.z(), sp.x(), sp.y(), sp.z(), x.x(), x.y(), x.z(),
-                            in.x(), in.y(), in.z()};
-      signals_->add_row(row, std::size(row));
+    // signals.csv: the trace's first kSharedChannels, then reference, set-point, TCP, intent.
+    if (k_++ % signals_every_ == 0 && signals_->add_row(trace, kSharedChannels)) {
+      const Vec3* points[] = {&ref.position, &co.admittance.setpoint.position, &x, &op_.intent()};
+      for (std::size_t i = 0; i < std::size(points); ++i)
+        for (int a = 0; a < 3; ++a)
+          signals_->set(kSharedChannels + 3 * i + static_cast<std::size_t>(a), (*points[i])[a]);
     }
   }
   /// signals.csv, shared with the run's result.
   std::shared_ptr<const runtime::Recorder> signals() const noexcept { return signals_; }
   const runtime::Recorder& trace() const noexcept { return trace_; }
 
-  int grasps_ = 0, releases_ = 0, rejoins_ = 0, rejoined_soft_ = 0, max_intervals_ = 0, interrupted_ = 0;
+  int grasps_ = 0, releases_ = 0, rejoins_ = 0, rejoined_soft_ = 0, max_intervals_ = 0,
+      interrupted_ = 0;
   long unbraked_soft_ = 0, limited_draws_ = 0;
   double min_tank_ = std::numeric_limits<double>::infinity();
   double books_error_ = 0, spring_books_error_ = 0;  // J, largest over the periods
@@ -322,7 +349,6 @@ class CoachingTruth : public runtime::Stage {
   runtime::Recorder trace_;
 };
 
-
 /// The EventLog's first controller fault events, as "name at t s, ...".
 std::string first_faults(const runtime::EventLog& events, std::size_t most) {
   std::string kinds;
@@ -334,8 +360,10 @@ std::string first_faults(const runtime::EventLog& events, std::size_t most) {
 
 }  // namespace
 
-CoachingRun simulate_coaching(const Scenario& s, bool progress, const std::vector<runtime::Stage*>& stages_before,
-                              const std::vector<runtime::Stage*>& stages_after, int worker_latency_periods) {
+CoachingRun simulate_coaching(const Scenario& s, bool progress,
+                              const std::vector<runtime::Stage*>& stages_before,
+                              const std::vector<runtime::Stage*>& stages_after,
+                              int worker_latency_periods) {
   const model::RobotDescription& robot = s.robot_description;
   const model::ToolDescription& tool = *s.tool_description;
   const CoachingScenario& c = s.coaching;
@@ -373,14 +401,17 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress, const std::vecto
   CoachingTruth truth(s, program, op, rig.probe, period);
   rig.add(stages_before).add(op).add(program).add(truth).add(stages_after);
   const runtime::SimRunStats stats =
-      run_with_progress(rig, robot.home, s.name, progress, s.duration, std::lround(s.duration / cell.physics_dt()), {}, 400);
+      run_with_progress(rig, robot.home, s.name, progress, s.duration,
+                        std::lround(s.duration / cell.physics_dt()), {}, 400);
   const double sim_time = cell.time(), wall = stats.wall_time;
   run.model_xml = cell.mjcf();
   run.joins = program.joins();
-  std::vector<double>* traces[] = {&run.t,           &run.phase,     &run.force_x,     &run.force_y, &run.force_z,
-                                   &run.stiffness_x, &run.stiffness_z, &run.damping_x, &run.braking, &run.tank,
-                                   &run.speed,       &run.tank_stored, &run.tank_drawn};  // trace_channels() order
-  for (std::size_t i = 0; i < std::size(traces); ++i) *traces[i] = truth.trace().values(CoachingTruth::trace_channels()[i]);
+  std::vector<double>* traces[] = {
+      &run.t,           &run.phase,       &run.force_x,   &run.force_y, &run.force_z,
+      &run.stiffness_x, &run.stiffness_z, &run.damping_x, &run.braking, &run.tank,
+      &run.speed,       &run.tank_stored, &run.tank_drawn};  // trace_channels() order
+  for (std::size_t i = 0; i < std::size(traces); ++i)
+    *traces[i] = truth.trace().values(CoachingTruth::trace_channels()[i]);
   run.signals = truth.signals();
   // 3. The record, its corrections, and the segmented re-encoding (sec. 4.5.1).
   const motion::TrajectoryRecord& rec = program.record();
@@ -457,7 +488,8 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress, const std::vecto
   // Metrics.
   double residual = 0, final_gap = 0, reach = 0, dense_dev = 0;
   bool never_reached = false;
-  const double join_eps = motion::equivalent_epsilon(c.join.epsilon, c.join_period_ref, c.join_period);
+  const double join_eps =
+      motion::equivalent_epsilon(c.join.epsilon, c.join_period_ref, c.join_period);
   for (auto& j : run.joins) {
     j.dense_deviation = dense_join_deviation(j, join_eps);
     dense_dev = std::max(dense_dev, j.dense_deviation);
@@ -519,8 +551,8 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress, const std::vecto
        "set-point to reference while tracking, before anybody touches, max",
        1e3 * truth.setpoint_error_.peak, "mm"},
       {"after_rejoin_tcp_error_max_mm",
-       "TCP to reference while tracking after the last rejoin, max",
-       1e3 * truth.after_error_.peak, "mm"},
+       "TCP to reference while tracking after the last rejoin, max", 1e3 * truth.after_error_.peak,
+       "mm"},
       {"replan_shift_mm", "start and goal shift", 1e3 * c.replan.shift.norm(), "mm"},
       {"replan_fixed_deviation_mm",
        "segmented DMPs: correction segment from where it was taught (same time), max",
@@ -619,8 +651,8 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress, const std::vecto
     failed.push_back(fmt::format("tracking error {:.3f} mm > {:g} mm before the first grasp",
                                  1e3 * truth.tcp_error_.peak, c.max_tracking_error_mm));
   if (program.controller().event_count() > 0)
-    failed.push_back(fmt::format("{} controller fault events ({})", program.controller().event_count(),
-                                 first_faults(rig.events, 5)));
+    failed.push_back(fmt::format("{} controller fault events ({})",
+                                 program.controller().event_count(), first_faults(rig.events, 5)));
   if (program.failed_joins() > 0)
     failed.push_back(fmt::format("{} joined paths could not be built", program.failed_joins()));
   if (replanned) {
@@ -702,9 +734,9 @@ const char* kAxis[3] = {"x", "y", "z"};
 
 }  // namespace
 
-
 RunResult run_coaching(const Scenario& s, const RunOptions& o) {
-  const CoachingRun run = simulate_coaching(s, o.progress, o.stages_before, o.stages_after, o.worker_latency_periods);
+  const CoachingRun run =
+      simulate_coaching(s, o.progress, o.stages_before, o.stages_after, o.worker_latency_periods);
   RunResult r;
   r.scenario = s.name;
   r.metrics = run.metrics;
@@ -832,11 +864,12 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
                          {}}));
     figures.push_back("baseline.svg");
   }
-  write_run_report(r, s.description, "Files: signals.csv, config.yaml, summary.json, model.xml.",
-                   {{"Coaching",
-                     "As thesis figs. 4.4-4.9: force, stiffness, braking damper, tank; joined paths; taught and "
-                     "modified paths; new start and goal; manual correction vs repulsive term.",
-                     figures}});
+  write_run_report(
+      r, s.description, "Files: signals.csv, config.yaml, summary.json, model.xml.",
+      {{"Coaching",
+        "As thesis figs. 4.4-4.9: force, stiffness, braking damper, tank; joined paths; taught and "
+        "modified paths; new start and goal; manual correction vs repulsive term.",
+        figures}});
   return r;
 }
 

@@ -33,19 +33,19 @@ struct CoachingRun {
   std::vector<std::string> failed_checks;
   std::vector<CoachingJoin> joins;
   // 1 kHz traces
-  std::vector<double> t, phase, force_x, force_y, force_z, stiffness_x, stiffness_z, damping_x, braking,
-      tank, speed;
+  std::vector<double> t, phase, force_x, force_y, force_z, stiffness_x, stiffness_z, damping_x,
+      braking, tank, speed;
   std::vector<double> tank_stored, tank_drawn;  ///< J stored into / drawn from the tank each period
   std::shared_ptr<const runtime::Recorder> signals;  ///< signals.csv, at the record rate
   std::string model_xml;                             ///< the cell's MuJoCo model
   // paths (world positions)
-  std::vector<Vec3> nominal;            ///< the DMP rollout of the taught path
-  std::vector<Vec3> executed;           ///< the trajectory record (measured TCP)
+  std::vector<Vec3> nominal;   ///< the DMP rollout of the taught path
+  std::vector<Vec3> executed;  ///< the trajectory record (measured TCP)
   std::vector<std::pair<std::size_t, std::size_t>> correction_samples;  ///< record index ranges
-  std::vector<Vec3> corrected;          ///< segmented DMPs replanned at the recorded start and goal
-  std::vector<Vec3> replanned_fixed;    ///< segmented, start and goal shifted (empty: no shift)
-  std::vector<Vec3> replanned_single;   ///< one DMP, start and goal shifted
-  std::vector<Vec3> baseline;           ///< nominal DMP with the obstacle coupling term (empty: no obstacle)
+  std::vector<Vec3> corrected;         ///< segmented DMPs replanned at the recorded start and goal
+  std::vector<Vec3> replanned_fixed;   ///< segmented, start and goal shifted (empty: no shift)
+  std::vector<Vec3> replanned_single;  ///< one DMP, start and goal shifted
+  std::vector<Vec3> baseline;  ///< nominal DMP with the obstacle coupling term (empty: no obstacle)
   Vec3 obstacle{Vec3::Zero()};
   double obstacle_radius = 0;
   double tank_floor = 0;
@@ -56,7 +56,8 @@ struct CoachingRun {
 /// the runner's own each period (tests); joins take worker_latency_periods on the worker lane.
 CoachingRun simulate_coaching(const Scenario& s, bool progress = false,
                               const std::vector<runtime::Stage*>& stages_before = {},
-                              const std::vector<runtime::Stage*>& stages_after = {}, int worker_latency_periods = 0);
+                              const std::vector<runtime::Stage*>& stages_after = {},
+                              int worker_latency_periods = 0);
 
 /// simulate_coaching() plus the run folder (config, model, signals.csv, summary, plots, report).
 RunResult run_coaching(const Scenario& s, const RunOptions& o);

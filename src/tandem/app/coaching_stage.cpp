@@ -8,7 +8,8 @@ namespace tandem::app {
 
 using interaction::CoachingPhase;
 
-CoachingStage::JoinJob::JoinJob(const NominalPath& nominal, const CoachingScenario& c, std::size_t releases)
+CoachingStage::JoinJob::JoinJob(const NominalPath& nominal, const CoachingScenario& c,
+                                std::size_t releases)
     : nominal_(nominal), c_(c) {
   joins.reserve(releases);
 }
@@ -17,12 +18,14 @@ void CoachingStage::JoinJob::run() {
   reference.reset();
   std::optional<CoachingJoin> j = join_at_release(nominal_, c_, t_release, release, release_prev);
   if (!j) return;
-  reach_at = j->reach_time >= 0 ? t_release + j->reach_time : std::numeric_limits<double>::infinity();
+  reach_at =
+      j->reach_time >= 0 ? t_release + j->reach_time : std::numeric_limits<double>::infinity();
   reference.emplace(j->joined, t_release, c_.join_period);
   joins.push_back(std::move(*j));
 }
 
-CoachingStage::CoachingStage(const Scenario& s, const NominalPath& nominal, double period, runtime::WorkerLane& lane)
+CoachingStage::CoachingStage(const Scenario& s, const NominalPath& nominal, double period,
+                             runtime::WorkerLane& lane)
     : c_(s.coaching),
       nominal_(nominal),
       period_(period),
@@ -91,7 +94,8 @@ void CoachingStage::update(runtime::Cycle& c) noexcept {
   history_[static_cast<std::size_t>(k_) % history_.size()] = co.admittance.setpoint;
 
   if (k_ % record_every_ == 0 && usable(status_)) record_.record(t, out_.sensing.X_WT);
-  if (co.events.grasped && record_.size() > 0 && !record_.correcting()) record_.mark_correction_start();
+  if (co.events.grasped && record_.size() > 0 && !record_.correcting())
+    record_.mark_correction_start();
   if (co.events.released) {
     if (record_.correcting()) record_.mark_correction_end();
     // Eq. 4.30 from the release point with the step of the last join_period, built on the
@@ -100,7 +104,8 @@ void CoachingStage::update(runtime::Cycle& c) noexcept {
     // when it was built inside the tick: so the run is unchanged (bit-identical summaries).
     const auto back = static_cast<std::size_t>(std::lround(c_.join_period / period_));
     const std::size_t n = history_.size();
-    const Request r{true, t, co.release_pose, history_[(static_cast<std::size_t>(k_) + n - back) % n]};
+    const Request r{true, t, co.release_pose,
+                    history_[(static_cast<std::size_t>(k_) + n - back) % n]};
     if (join_.busy())
       pending_ = r;
     else

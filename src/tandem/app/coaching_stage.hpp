@@ -22,7 +22,8 @@ class CoachingStage : public runtime::Stage {
  public:
   /// s.coaching's controller, record and join; `nominal` is the old path. Not owned: s,
   /// nominal, lane.
-  CoachingStage(const Scenario& s, const NominalPath& nominal, double period, runtime::WorkerLane& lane);
+  CoachingStage(const Scenario& s, const NominalPath& nominal, double period,
+                runtime::WorkerLane& lane);
   const char* name() const noexcept override { return "coaching"; }
   void update(runtime::Cycle& c) noexcept override;
 
@@ -52,11 +53,11 @@ class CoachingStage : public runtime::Stage {
     void run() override;
     const NominalPath& nominal_;
     const CoachingScenario& c_;
-    double t_release = 0;                      // inputs, set before posting
+    double t_release = 0;  // inputs, set before posting
     Pose release, release_prev;
     std::optional<JoinedReference> reference;  // the result; empty: released at the very end
-    double reach_at = 0;                       // s: from then on the joined path is on the retained path
-    std::vector<CoachingJoin> joins;           // every join built, for plots and checks
+    double reach_at = 0;              // s: from then on the joined path is on the retained path
+    std::vector<CoachingJoin> joins;  // every join built, for plots and checks
   };
   /// A release waiting for the job (busy with the previous one: only with a worker latency).
   struct Request {
