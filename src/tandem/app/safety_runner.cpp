@@ -4,50 +4,33 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <memory>
 
 #include <fmt/format.h>
 
-#include "tandem/app/csv_log.hpp"
+#include "tandem/app/pick_place_source.hpp"
 #include "tandem/app/polyline_distance.hpp"
-#include "tandem/app/progress_bar.hpp"
-#include "tandem/app/report_html.hpp"
 #include "tandem/app/run_folder.hpp"
+#include "tandem/app/run_output.hpp"
+#include "tandem/app/safety_person_stage.hpp"
+#include "tandem/app/safety_stage.hpp"
+#include "tandem/app/safety_tracking_stage.hpp"
 #include "tandem/app/scene_svg.hpp"
+#include "tandem/app/sim_run.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/core/numbers.hpp"
 #include "tandem/model/capsule_cover.hpp"
 #include "tandem/model/capsule_distance.hpp"
 #include "tandem/model/human_body.hpp"
-#include "tandem/safety/lost_part_guard.hpp"
+#include "tandem/runtime/latest.hpp"
+#include "tandem/runtime/recorder.hpp"
+#include "tandem/runtime/sim_rig.hpp"
 #include "tandem/sim/cell.hpp"
 #include "tandem/sim/mujoco_clearance.hpp"
 
 namespace tandem::app {
 
 namespace {
-
-enum class Method { cbf, ssm, potential_field, none };
-
-const char* method_name(Method m) {
-  switch (m) {
-    case Method::cbf:
-      return "cbf";
-    case Method::ssm:
-      return "ssm";
-    case Method::potential_field:
-      return "potential_field";
-    case Method::none:
-      break;
-  }
-  return "none";
-}
-
-Method parse_method(const std::string& m) {
-  if (m == "cbf") return Method::cbf;
-  if (m == "ssm") return Method::ssm;
-  if (m == "potential_field") return Method::potential_field;
-  return Method::none;
-}
 
 /// One run's figures (one method, one person).
 struct RunStats {
@@ -83,207 +66,66 @@ struct RunStats {
   bool feasible() const { return infeasible_cycles == 0; }
 };
 
-/// Samples of one run for the plots (decimated).
-struct RunTrace {
-  std::vector<double> t, clearance, clearance_est, clearance_mujoco, rate, cycles, mode, hand_error,
-      guarded;
-  std::vector<Vec3> tip, ref;
-};
-
-/// The per-tick work of one run: person, cameras, fusion, nominal motion, safety method,
-/// command, progress and the ground-truth figures.
-class SafetyRun final : public sim::CellController {
+/// Ground truth against what the safety layer did, each period after it: the measured robot's
+/// true capsules and MuJoCo's distance to the true person, the tip against the nominal path,
+/// the fusion's error, the guard's escape, the stop checks while both cameras are blind, and
+/// the 50 Hz trace. Robot and person come through the SimProbe and the person stage only.
+class SafetyTruth : public runtime::Stage {
  public:
-  SafetyRun(const Scenario& s, Method method, int seed, const model::HumanModel& human_model,
-            const model::HumanModel& seen_model, const model::HumanModel& seen_model_one_camera,
-            const model::Kinematics& kin, const std::vector<safety::RobotCapsuleSpec>& tool,
-            const std::string& cell_mjcf, const JointVec& q0, const Pose& X_tip0)
-      : s_(s.safety),
-        method_(method),
+  SafetyTruth(const SafetyScenario& s, const std::string& method, int seed, const model::Kinematics& kin,
+              const std::vector<safety::RobotCapsuleSpec>& tool, const model::HumanModel& human,
+              const std::string& cell_mjcf, double duration, const runtime::SimProbe& probe,
+              const SafetyPersonStage& person, const PickPlaceSource& source, const SafetyStage& safety)
+      : s_(s),
         kin_(kin),
-        human_model_(human_model),
-        seen_model_(seen_model),
-        seen_model_one_camera_(seen_model_one_camera),
-        person_(person_params(s, seed)),
-        path_(s.safety.path),
-        pd_(s.safety.pd),
-        filter_(filter_params(s.safety.filter, method), kin, tool),
+        probe_(probe),
+        person_(person),
+        source_(source),
+        safety_(safety),
         truth_body_(kin, tool),
-        ssm_body_(kin, tool),
-        ssm_(s.safety.ssm),
-        field_(field_params(s.safety), kin, tool),
-        guard_(s.safety.lost_part),
-        ssm_guard_(s.safety.lost_part),
-        mujoco_(cell_mjcf, kin.dof(), human_model, s.safety.mujoco_margin),
-        fusion_(s.safety.fusion, camera_poses(s, seed)),
-        X_tip0_(X_tip0),
-        path_distance_(path_.sample(0.005)) {
-    filter_.reset(q0);
-    field_.reset(q0);
-    q_cmd_ = q0;
-    qd_cmd_ = JointVec::Zero(kin.dof());
-    stats_.method = method_name(method);
+        mujoco_(cell_mjcf, kin.dof(), human, s.mujoco_margin),
+        path_distance_(source.path().sample(0.005)),
+        every_(std::max(1L, std::lround(1.0 / (s.filter.period * 50.0)))),  // 50 Hz traces
+        trace_(std::make_unique<runtime::Recorder>(
+            std::vector<std::string>{"t", "clearance_m", "clearance_estimated_m", "clearance_mujoco_m", "rate",
+                                     "cycles", "mode", "hand_error_m", "guarded_parts", "tip_x", "tip_y", "tip_z",
+                                     "ref_x", "ref_y", "ref_z"},
+            static_cast<std::size_t>(duration / s.filter.period) / static_cast<std::size_t>(every_) + 4)) {
+    stats_.method = method;
     stats_.seed = seed;
-    for (int c = 0; c < 2; ++c) cameras_.emplace_back(camera_params(s, seed, c));
-    fusion_.set_reference_lengths(
-        human_model.bone_length);  // measured at the first visit (sec. 6.4.3)
-    every_ = std::max(1L, std::lround(1.0 / (s.safety.filter.period * 50.0)));  // 50 Hz traces
-    frames_.reserve(16);
   }
+  const char* name() const noexcept override { return "safety_truth"; }
 
-  double period() const override { return s_.filter.period; }
-
-  void tick(sim::Cell& cell) override {
-    const double t = cell.time(), dt = s_.filter.period;
-    person_.evaluate(t, truth_);
-    const model::SkeletonFrame truth_frame = truth_.frame();
-    // The person as the safety layer sees it.
-    Status tracking = Status::ok;
-    model::SkeletonFrame seen;
-    model::SkeletonMotion motion;
-    if (s_.perfect_tracking) {
-      seen = truth_frame;
-      for (int j = 0; j < model::kSkeletonJoints; ++j) {
-        motion.velocity[j] = truth_.joints[j].velocity;
-        motion.acceleration[j] = truth_.joints[j].acceleration;
-        motion.age[j] = 0.0;
-      }
-    } else {
-      for (auto& cam : cameras_) {
-        cam.capture_until(person_, t);
-        frames_.clear();
-        cam.deliver(t, frames_);
-        for (const auto& f : frames_) fusion_.update(f.frame);
-      }
-      tracking = fusion_.predict_to(t, fused_);
-      seen = fused_.frame();
-      for (int j = 0; j < model::kSkeletonJoints; ++j) {
-        motion.velocity[j] = fused_.joints[j].velocity;
-        motion.acceleration[j] = fused_.joints[j].acceleration;
-        motion.age[j] = fused_.joints[j].age;
-      }
-      track_error(t, truth_frame);
-    }
-    // The larger margin while fewer cameras than configured are alive (from the fusion's camera
-    // timeout on, until the next usable frame of the blind one).
-    const int cameras = s_.fusion.cameras;
-    const int alive =
-        s_.perfect_tracking
-            ? cameras
-            : static_cast<int>(std::count(fused_.camera_alive.begin(),
-                                          fused_.camera_alive.begin() + cameras, true));
-    const model::HumanModel& seen_model = alive >= cameras ? seen_model_ : seen_model_one_camera_;
-    // Lost or stale parts keep their last capsule, grown at the worst-case human speed (issue
-    // 15); past the growth limit the person is unknown.
-    const bool built = usable_body(model::build_human_body(seen_model, seen, &motion, seen_raw_));
-    const Status guarded = guard_.update(seen_raw_, t, seen_body_);
-    const bool known = usable(tracking) && built && usable_body(guarded);
-    if (guard_.guarded_parts() > 0) ++stats_.guarded_cycles;
-    if (guarded == Status::fault && usable(tracking) && built) ++stats_.guard_unknown_cycles;
-    stats_.max_growth = std::max(stats_.max_growth, guard_.max_growth());
-    // SSM has its own allowance for the tracking error (Z_d): it sees the body's true radii.
-    if (method_ == Method::ssm) {
-      model::build_human_body(human_model_, seen, &motion, seen_raw_);
-      ssm_guard_.update(seen_raw_, t, ssm_seen_body_);
-    }
-    // The reference "none" has no safety layer: it never stops for the person.
-    model::build_human_body(human_model_, truth_frame, nullptr, true_body_);
-    for (std::size_t i = 0; i < seen_body_.parts.size(); ++i) {
-      const model::BodyCapsule& g = seen_body_.parts[i];
-      const model::BodyCapsule& tr = true_body_.parts[i];
+  void update(runtime::Cycle& c) noexcept override {
+    const double t = c.time, dt = s_.filter.period;
+    const TrackedPerson& seen = safety_.person();  // what the safety layer was given
+    const model::SkeletonFrame& truth_frame = person_.frame();
+    const model::HumanBody& true_body = person_.body();
+    if (!s_.perfect_tracking) track_error(t, truth_frame, seen.fused);
+    if (seen.guarded_parts > 0) ++stats_.guarded_cycles;
+    if (seen.guard_tripped) ++stats_.guard_unknown_cycles;
+    stats_.max_growth = std::max(stats_.max_growth, seen.max_growth);
+    for (std::size_t i = 0; i < seen.body.parts.size(); ++i) {
+      const model::BodyCapsule& g = seen.body.parts[i];
+      const model::BodyCapsule& tr = true_body.parts[i];
       if (!g.guarded || !tr.usable) continue;
       for (const Vec3& x : {tr.capsule.a, tr.capsule.b}) {
         const double d = model::closest_point_on_segment(x, g.capsule.a, g.capsule.b).distance;
-        stats_.max_guard_escape =
-            std::max(stats_.max_guard_escape, d - (g.capsule.radius - tr.capsule.radius));
+        stats_.max_guard_escape = std::max(stats_.max_guard_escape, d - (g.capsule.radius - tr.capsule.radius));
       }
     }
 
-    // Nominal motion (eq. 6.21) from the command state, with the path's nominal time tau_.
-    const Pose X = kin_.fk(q_cmd_);
-    Jacobian6 J;
-    kin_.jacobian(q_cmd_, J);
-    const Vec6 twist = J * qd_cmd_;
-    const PathPoint p = path_.at(tau_);
-    safety::CartesianReference ref;
-    ref.pose = Pose{p.position, X_tip0_.orientation};
-    ref.twist.head<3>() = rate_ * p.velocity;
-    Vec6 xdd_des = Vec6::Zero();
-    pd_.update(ref, X, twist, xdd_des);
-
-    // The safety method.
-    double speed_scale = 1.0;
-    safety::SafetyFilterInput in;
-    in.q = q_cmd_;
-    in.qd = qd_cmd_;
-    in.xdd_des = xdd_des;
-    in.human = &seen_body_;
-    in.human_known = known;
-    JointVec q_next, qd_next;
-    double clearance_est = kInf;
-    if (method_ == Method::potential_field) {
-      field_.update(in, field_out_);
-      if (field_out_.status == Status::invalid_input) ++stats_.stop_cycles;
-      if (field_out_.capsules_in_field > 0) ++stats_.constrained_cycles;
-      q_next = field_out_.q_cmd, qd_next = field_out_.qd_cmd,
-      clearance_est = field_out_.min_clearance;
-      mode_ = field_out_.status == Status::invalid_input ? safety::SafetyMode::stopping
-                                                         : safety::SafetyMode::nominal;
-    } else {
-      if (method_ == Method::ssm) {
-        // SSM judges the robot's speed at the nominal (unscaled) motion: the joint velocity
-        // that the path's full-rate velocity needs (damped least squares).
-        const Eigen::Matrix3d JJt =
-            J.topRows<3>() * J.topRows<3>().transpose() + 1e-4 * Eigen::Matrix3d::Identity();
-        const JointVec qd_nominal = J.topRows<3>().transpose() * JJt.ldlt().solve(p.velocity);
-        ssm_body_.update(q_cmd_, qd_nominal);
-        safety::SsmOutput so;
-        ssm_.update(ssm_body_, known ? &ssm_seen_body_ : nullptr, dt, so);
-        speed_scale = so.scale;
-        if (so.zone != safety::SsmZone::green) ++stats_.constrained_cycles;
-        clearance_est = so.separation;
-        // Red: a protective stop (the filter's stop along the path); yellow: the path's time
-        // scaling above slows the reference.
-        if (so.zone == safety::SsmZone::red && known) {
-          in.human_known = false;
-          ++stats_.protective_stops;
-        }
-      }
-      if (method_ == Method::none) {
-        in.human = &true_body_;  // no rows use it; it only keeps the filter from stopping
-        in.human_known = true;
-      }
-      filter_.update(in, out_);
-      if (out_.mode == safety::SafetyMode::fallback) ++stats_.infeasible_cycles;
-      if (out_.mode == safety::SafetyMode::stopping && !known) ++stats_.stop_cycles;
-      if (method_ == Method::cbf && out_.mode == safety::SafetyMode::constrained)
-        ++stats_.constrained_cycles;
-      q_next = out_.q_cmd, qd_next = out_.qd_cmd, mode_ = out_.mode;
-      if (method_ != Method::ssm) clearance_est = out_.min_clearance;
-    }
-    cell.command_joint_positions(q_next);
-    q_cmd_ = q_next;
-    qd_cmd_ = qd_next;
-
-    // Progress: the reference waits for a robot held back (governor) or slowed (SSM).
-    const double e = (p.position - X.position).norm();
-    const double governor =
-        std::clamp((s_.governor_stop - e) / (s_.governor_stop - s_.governor_start), 0.0, 1.0);
-    rate_ = governor * speed_scale;
-    tau_ += rate_ * dt;
-
-    // Ground truth: measured robot against the true person.
-    const JointVec q_true = cell.true_q();
+    // The measured robot against the true person.
+    const JointVec q_true = probe_.true_q();
     truth_body_.update(q_true, JointVec::Zero(kin_.dof()));
     double clearance = kInf, hand_clearance = kInf;
-    const auto hand = static_cast<std::size_t>(model::index(
-        s_.person.right_hand ? model::BodyPart::hand_right : model::BodyPart::hand_left));
+    const auto hand = static_cast<std::size_t>(
+        model::index(s_.person.right_hand ? model::BodyPart::hand_right : model::BodyPart::hand_left));
     for (int k = 0; k < truth_body_.size(); ++k)
-      for (std::size_t j = 0; j < true_body_.parts.size(); ++j) {
-        const auto& part = true_body_.parts[j];
+      for (std::size_t j = 0; j < true_body.parts.size(); ++j) {
+        const auto& part = true_body.parts[j];
         if (!part.usable) continue;
-        const double d =
-            model::capsule_distance(truth_body_.capsule(k).capsule, part.capsule).distance;
+        const double d = model::capsule_distance(truth_body_.capsule(k).capsule, part.capsule).distance;
         clearance = std::min(clearance, d);
         if (j == hand || j + 1 == hand) hand_clearance = std::min(hand_clearance, d);  // + forearm
       }
@@ -309,135 +151,82 @@ class SafetyRun final : public sim::CellController {
     for (const auto& o : s_.occlusions) {
       if (o.camera >= 0 || !o.joints.empty()) continue;
       const double timeout = s_.fusion.camera_timeout + 0.05;
-      if (t >= o.begin + timeout && t <= o.end && known) ++stats_.unknown_missed;
-      if (t >= o.begin + timeout + 0.5 && t <= o.end)
-        stats_.lost_speed_max = std::max(stats_.lost_speed_max, speed);
-      if (t >= o.begin - 0.5 && t < o.begin)
-        stats_.speed_before_lost = std::max(stats_.speed_before_lost, speed);
+      if (t >= o.begin + timeout && t <= o.end && seen.known) ++stats_.unknown_missed;
+      if (t >= o.begin + timeout + 0.5 && t <= o.end) stats_.lost_speed_max = std::max(stats_.lost_speed_max, speed);
+      if (t >= o.begin - 0.5 && t < o.begin) stats_.speed_before_lost = std::max(stats_.speed_before_lost, speed);
     }
     last_tip_ = tip;
     if (ticks_ % every_ == 1 || every_ == 1) {
-      trace_.t.push_back(t);
-      trace_.clearance.push_back(clearance);
-      trace_.clearance_est.push_back(clearance_est);
-      trace_.clearance_mujoco.push_back(clearance_mujoco);
-      trace_.guarded.push_back(guard_.guarded_parts());
-      trace_.rate.push_back(rate_);
-      trace_.cycles.push_back(tau_ / path_.cycle_time());
-      trace_.mode.push_back(static_cast<double>(mode_));
-      trace_.hand_error.push_back(hand_error_);
-      trace_.tip.push_back(tip);
-      trace_.ref.push_back(p.position);
+      const Vec3& ref = source_.point().position;
+      const double row[] = {t,
+                            clearance,
+                            safety_.estimated_clearance(),
+                            clearance_mujoco,
+                            source_.rate(),
+                            source_.cycles(),
+                            static_cast<double>(safety_.mode()),
+                            hand_error_,
+                            static_cast<double>(seen.guarded_parts),
+                            tip.x(),
+                            tip.y(),
+                            tip.z(),
+                            ref.x(),
+                            ref.y(),
+                            ref.z()};
+      trace_->add_row(row, std::size(row));
     }
   }
 
   RunStats finish() {
-    stats_.cycles = tau_ / path_.cycle_time();
+    const SafetyCounters& n = safety_.counters();
+    stats_.infeasible_cycles = n.infeasible;
+    stats_.stop_cycles = n.stops;
+    stats_.constrained_cycles = n.constrained;
+    stats_.protective_stops = n.protective_stops;
+    stats_.cycles = source_.cycles();
     stats_.deviation_rms = ticks_ ? std::sqrt(dev_sq_ / static_cast<double>(ticks_)) : 0.0;
     stats_.fused_error_rms = err_n_ ? std::sqrt(err_sq_ / static_cast<double>(err_n_)) : 0.0;
+    trace_->commit();
     return stats_;
   }
-  const RunTrace& trace() const { return trace_; }
-  const sim::HumanMotion& person() const { return person_; }
+  /// The 50 Hz trace (moved out; call after finish()).
+  std::unique_ptr<runtime::Recorder> take_trace() { return std::move(trace_); }
 
  private:
-  static bool usable_body(Status st) { return st == Status::ok || st == Status::limited; }
-
-  static sim::HumanMotionParams person_params(const Scenario& s, int seed) {
-    sim::HumanMotionParams p = s.safety.person;
-    p.seed = seed;
-    return p;
-  }
-  static safety::SafetyFilterParams filter_params(safety::SafetyFilterParams p, Method m) {
-    // The baselines use the same QP without barrier rows: the same bounds and the same mapping
-    // of the nominal acceleration to the joints, so only the safety behaviour differs.
-    if (m != Method::cbf) p.barriers.rows = false;
-    return p;
-  }
-  static sim::SkeletonCameraParams camera_params(const Scenario& s, int seed, int c) {
-    sim::SkeletonCameraParams p = c == 0 ? s.safety.primary_camera : s.safety.secondary_camera;
-    p.id = c;
-    p.seed = 2 * seed + c;
-    for (const auto& o : s.safety.occlusions) {
-      if (o.camera != c && o.camera >= 0) continue;
-      sim::OcclusionEpisode e{o.begin, o.end, o.joints.empty(), {}, 0.0};
-      for (int j : o.joints) e.hidden[static_cast<std::size_t>(j)] = true;
-      p.occlusions.push_back(e);
-    }
-    return p;
-  }
-  static std::array<Pose, estimation::kMaxCameras> camera_poses(const Scenario& s, int seed) {
-    // What the fusion is told: the calibrated (nominal) poses, not the true ones.
-    return {sim::SkeletonCamera(camera_params(s, seed, 0)).nominal_pose(),
-            sim::SkeletonCamera(camera_params(s, seed, 1)).nominal_pose()};
-  }
-
   bool occluded(double t) const {
     for (const auto& o : s_.occlusions)
       if (t >= o.begin && t <= o.end) return true;
     return false;
   }
 
-  void track_error(double t, const model::SkeletonFrame& truth) {
+  void track_error(double t, const model::SkeletonFrame& truth, const estimation::FusedSkeleton& fused) {
     double worst = 0.0;
     for (int j = 0; j < model::kSkeletonJoints; ++j) {
-      if (!fused_.joints[j].valid) continue;
-      const double e = (fused_.joints[j].position - truth.position[j]).norm();
+      if (!fused.joints[j].valid) continue;
+      const double e = (fused.joints[j].position - truth.position[j]).norm();
       err_sq_ += e * e;
       ++err_n_;
       worst = std::max(worst, e);
     }
     stats_.fused_error_max = std::max(stats_.fused_error_max, worst);
     if (occluded(t)) stats_.occluded_error_max = std::max(stats_.occluded_error_max, worst);
-    const int hand = model::index(s_.person.right_hand ? model::SkeletonJoint::hand_right
-                                                       : model::SkeletonJoint::hand_left);
-    hand_error_ = fused_.joints[hand].valid
-                      ? (fused_.joints[hand].position - truth.position[hand]).norm()
-                      : NAN;
-  }
-
-  static safety::PotentialFieldParams field_params(const SafetyScenario& s) {
-    // One controller period and the same joint bounds for every method.
-    safety::PotentialFieldParams p = s.potential_field;
-    p.period = s.filter.period;
-    p.max_joint_acceleration = s.filter.max_joint_acceleration;
-    p.max_joint_velocity = s.filter.max_joint_velocity;
-    p.safety_distance = s.filter.barriers.barrier.safety_distance;
-    return p;
+    const int hand =
+        model::index(s_.person.right_hand ? model::SkeletonJoint::hand_right : model::SkeletonJoint::hand_left);
+    hand_error_ = fused.joints[hand].valid ? (fused.joints[hand].position - truth.position[hand]).norm() : NAN;
   }
 
   const SafetyScenario& s_;
-  Method method_;
   const model::Kinematics& kin_;
-  const model::HumanModel& human_model_;
-  const model::HumanModel& seen_model_;
-  const model::HumanModel& seen_model_one_camera_;  // margin while a configured camera is lost
-  sim::HumanMotion person_;
-  PickPlacePath path_;
-  safety::CartesianPd pd_;
-  safety::SafetyFilter filter_;
+  const runtime::SimProbe& probe_;
+  const SafetyPersonStage& person_;
+  const PickPlaceSource& source_;
+  const SafetyStage& safety_;
   safety::RobotBody truth_body_;
-  safety::RobotBody ssm_body_;
-  safety::SpeedSeparationMonitor ssm_;
-  safety::PotentialField field_;
-  safety::PotentialFieldOutput field_out_;
-  safety::LostPartGuard guard_, ssm_guard_;
   sim::MujocoClearance mujoco_;
-  safety::SafetyMode mode_ = safety::SafetyMode::nominal;
-  estimation::SkeletonFusion fusion_;
-  std::vector<sim::SkeletonCamera> cameras_;
-  std::vector<sim::DeliveredFrame> frames_;
-  estimation::FusedSkeleton fused_;
-  sim::HumanState truth_;
-  model::HumanBody seen_raw_, seen_body_, ssm_seen_body_, true_body_;
-  safety::SafetyFilterOutput out_;
-  Pose X_tip0_;
   PolylineDistance path_distance_;
-  JointVec q_cmd_, qd_cmd_;
-  double tau_ = 0.0, rate_ = 1.0;
+  long every_, ticks_ = 0;
+  std::unique_ptr<runtime::Recorder> trace_;
   RunStats stats_;
-  RunTrace trace_;
-  long every_ = 20, ticks_ = 0;
   double dev_sq_ = 0.0, err_sq_ = 0.0, hand_error_ = NAN;
   long err_n_ = 0;
   Vec3 last_tip_{Vec3::Zero()};
@@ -496,7 +285,7 @@ MethodSummary summarise(const std::string& method, const std::vector<RunStats>& 
 std::string closest_approach_svg(const model::Kinematics& kin,
                                  const std::vector<safety::RobotCapsuleSpec>& tool,
                                  const model::HumanModel& human, const RunStats& r,
-                                 const RunTrace& trace, const std::vector<Vec3>& nominal,
+                                 const runtime::Recorder& trace, const std::vector<Vec3>& nominal,
                                  double ds) {
   safety::RobotBody body(kin, tool);
   body.update(r.q_at_min, JointVec::Zero(kin.dof()));
@@ -514,9 +303,10 @@ std::string closest_approach_svg(const model::Kinematics& kin,
     if (p.usable) caps.push_back({p.capsule.a, p.capsule.b, p.capsule.radius, "#0072b2", 0.6});
   // The executed tip path over the last 3 s before the closest approach.
   std::vector<Vec3> executed;
-  for (std::size_t i = 0; i < trace.t.size(); ++i)
-    if (trace.t[i] <= r.t_min_clearance && trace.t[i] >= r.t_min_clearance - 3.0)
-      executed.push_back(trace.tip[i]);
+  const std::size_t t = trace.channel("t"), x = trace.channel("tip_x");
+  for (std::size_t i = 0; i < trace.rows(); ++i)
+    if (trace.at(i, t) <= r.t_min_clearance && trace.at(i, t) >= r.t_min_clearance - 3.0)
+      executed.push_back({trace.at(i, x), trace.at(i, x + 1), trace.at(i, x + 2)});
   SceneView view;
   view.azimuth = -1.35;  // from the side (-y): the robot on the left, the person on the right
   view.title = fmt::format("{}, person {}: closest approach at t = {:.2f} s", r.method, r.seed,
@@ -571,28 +361,38 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
                       "a pick point (plus lift) the robot reaches with its home orientation");
   const std::vector<Vec3> nominal = path.sample(0.01);
 
-  ProgressBar bar(s.name, o.progress);
   std::vector<RunStats> stats;
-  std::vector<RunTrace> traces;  // person 0 of each method
-  const int total = static_cast<int>(sc.methods.size()) * sc.people;
-  int done = 0;
+  std::vector<std::unique_ptr<runtime::Recorder>> traces;  // person 0 of each method
   for (const auto& name : sc.methods) {
+    const SafetyMethod method = parse_safety_method(name);
     for (int k = 0; k < sc.people; ++k) {
       const int seed = s.cell.seed + k;
       sim::CellParams cp = s.cell;
       cp.seed = seed;
       sim::Cell cell(robot, s.tool_description, cp);
       cell.reset(ik.q);
-      SafetyRun run(s, parse_method(name), seed, human, seen_human, seen_human_one_camera, kin,
-                    tool, cell.mjcf(), ik.q, X_start);
-      cell.add_controller(run);
-      cell.run_for(s.duration);
-      stats.push_back(run.finish());
-      if (k == 0) traces.push_back(run.trace());
-      bar.update(static_cast<double>(++done) / total);
+      // Wiring, in the order of one period: the person (simulated), tracking, the reference,
+      // the safety layer, the path rate, the ground truth.
+      const double period = sc.filter.period;
+      runtime::SimRig rig(cell, period);
+      sim::HumanMotionParams pp = sc.person;
+      pp.seed = seed;
+      SafetyPersonStage person(pp, human);
+      runtime::Latest<TrackedPerson> tracked;
+      SafetyTrackingStage tracking(sc, seed, seen_human, seen_human_one_camera, human, method == SafetyMethod::ssm,
+                                   person, tracked);
+      PickPlaceSource source(sc.path, X_start.orientation, period);
+      SafetyStage safety(sc, method, kin, tool, source, tracked, person.body(), ik.q);
+      PathRateGovernor governor(source, safety, sc.governor_start, sc.governor_stop);
+      SafetyTruth truth(sc, name, seed, kin, tool, human, cell.mjcf(), s.duration, rig.probe, person, source, safety);
+      rig.add(o.stages_before).add(person).add(tracking).add(source).add(safety).add(governor).add(truth);
+      rig.add(o.stages_after);
+      run_with_progress(rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
+                        std::lround(s.duration / cell.physics_dt()));
+      stats.push_back(truth.finish());
+      if (k == 0) traces.push_back(truth.take_trace());
     }
   }
-  bar.finish();
 
   RunResult r;
   r.scenario = s.name;
@@ -715,11 +515,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
     }
 
   // The run folder.
-  r.folder = make_run_folder(o.runs_root, s.name);
-  YAML::Emitter cfg;
-  cfg << s.resolved();
-  write_text_file(r.folder / "config.yaml",
-                  std::string("# resolved configuration of this run\n") + cfg.c_str() + "\n");
+  r.folder = start_run_folder(o, s);
   {
     std::ofstream csv(r.folder / "runs.csv");
     csv << "method,seed,min_clearance_m,min_clearance_mujoco_m,min_hand_clearance_m,"
@@ -745,32 +541,18 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
         side[0].y.push_back(p.z());
   double t_end = 0.0;
   for (std::size_t i = 0; i < traces.size(); ++i) {
-    const RunTrace& tr = traces[i];
+    const runtime::Recorder& tr = *traces[i];
     const std::string& n = sc.methods[i];
-    if (!tr.t.empty()) t_end = std::max(t_end, tr.t.back());
+    const std::vector<double> t = tr.values("t"), x = tr.values("tip_x"), y = tr.values("tip_y"),
+                              z = tr.values("tip_z");
+    if (!t.empty()) t_end = std::max(t_end, t.back());
     std::vector<double> mm;
-    for (double c : tr.clearance) mm.push_back(1e3 * std::min(c, 2.0));
-    clearance.push_back({n, tr.t, mm});
-    cycles.push_back({n, tr.t, tr.cycles});
-    Series a{n, {}, {}}, b{n, {}, {}};
-    for (const auto& p : tr.tip)
-      a.x.push_back(p.x()), a.y.push_back(p.y()), b.x.push_back(p.y()), b.y.push_back(p.z());
-    top.push_back(std::move(a));
-    side.push_back(std::move(b));
-    SignalLog log({"t", "clearance_m", "clearance_estimated_m", "clearance_mujoco_m", "rate",
-                   "cycles", "mode", "hand_error_m", "guarded_parts", "tip_x", "tip_y", "tip_z",
-                   "ref_x", "ref_y", "ref_z"},
-                  tr.t.size());
-    for (std::size_t k = 0; k < tr.t.size(); ++k) {
-      log.new_row();
-      const double row[] = {
-          tr.t[k],       tr.clearance[k], tr.clearance_est[k], tr.clearance_mujoco[k],
-          tr.rate[k],    tr.cycles[k],    tr.mode[k],          tr.hand_error[k],
-          tr.guarded[k], tr.tip[k].x(),   tr.tip[k].y(),       tr.tip[k].z(),
-          tr.ref[k].x(), tr.ref[k].y(),   tr.ref[k].z()};
-      for (std::size_t c = 0; c < std::size(row); ++c) log.set(c, row[c]);
-    }
-    log.write_csv(r.folder / fmt::format("trace-{}.csv", n));
+    for (double c : tr.values("clearance_m")) mm.push_back(1e3 * std::min(c, 2.0));
+    clearance.push_back({n, t, mm});
+    cycles.push_back({n, t, tr.values("cycles")});
+    top.push_back({n, x, y});
+    side.push_back({n, y, z});
+    tr.write_csv(r.folder / fmt::format("trace-{}.csv", n));
   }
   clearance.push_back({"D_s", {0.0, t_end}, {1e3 * ds, 1e3 * ds}});
   std::vector<std::pair<double, double>> occluded;
@@ -793,12 +575,12 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   std::vector<std::string> images = {"clearance.svg", "paths.svg", "progress.svg"};
   if (!sc.perfect_tracking && !traces.empty()) {
     std::vector<double> mm;
-    for (double e : traces[0].hand_error) mm.push_back(1e3 * e);
+    for (double e : traces[0]->values("hand_error_m")) mm.push_back(1e3 * e);
     write_svg(r.folder / "tracking.svg",
               render_svg_plot({"Fused reaching-hand position vs truth (" + sc.methods[0] + " run)",
                                "time [s]",
                                "error [mm]",
-                               {{"hand", traces[0].t, mm}},
+                               {{"hand", traces[0]->values("t"), mm}},
                                occluded}));
     images.push_back("tracking.svg");
   }
@@ -809,10 +591,10 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
     if (!st || !std::isfinite(st->min_clearance)) continue;
     const std::string file = "scene-" + sc.methods[i] + ".svg";
     write_text_file(r.folder / file,
-                    closest_approach_svg(kin, tool, human, *st, traces[i], nominal, ds));
+                    closest_approach_svg(kin, tool, human, *st, *traces[i], nominal, ds));
     images.push_back(file);
   }
-  write_text_file(r.folder / "summary.json", r.to_json().dump(2) + "\n");
+  write_summary(r);
 
   std::string table =
       fmt::format("{:<16} {:>9} {:>11} {:>10} {:>9} {:>9} {:>8} {:>9} {:>10} {:>7} {:>8}\n",
@@ -825,26 +607,14 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
         m.method, 1e3 * m.min_clearance, 1e3 * m.min_clearance_mujoco, 1e3 * m.min_hand_clearance,
         1e3 * m.min_clearance_feasible, m.time_below_ds, m.cycles, 1e3 * m.deviation_max,
         m.infeasible_cycles, m.stop_cycles, m.guarded_cycles);
-  std::vector<Metric> mt;
-  for (const auto& mv : r.metrics) mt.push_back({mv.label, mv.value, mv.unit});
-  std::string text =
-      s.description +
-      fmt::format(
-          "\n\n{} methods x {} people (seeds {}..{}), {:g} s each, safety layer at {:g} Hz.",
-          sc.methods.size(), sc.people, s.cell.seed, s.cell.seed + sc.people - 1, s.duration,
-          1.0 / sc.filter.period);
-  text += r.passed() ? "\n\nAll checks passed." : "\n\nFailed checks:";
-  for (const auto& f : r.failed_checks) text += "\n- " + f;
-  write_report_html(
-      r.folder / "report.html",
-      render_report_html(
-          "Tandem run: " + s.name, mt,
-          {{"Run",
-            text + "\n\nFiles: runs.csv (one row per method and person), trace-<method>.csv, "
-                   "config.yaml, summary.json.",
-            {}},
-           {"Comparison (means over people; min and feas are the smallest over runs)", table, {}},
-           {"Plots (first person)", "", images}}));
+  write_run_report(
+      r,
+      s.description + fmt::format("\n\n{} methods x {} people (seeds {}..{}), {:g} s each, safety layer at {:g} Hz.",
+                                  sc.methods.size(), sc.people, s.cell.seed, s.cell.seed + sc.people - 1,
+                                  s.duration, 1.0 / sc.filter.period),
+      "Files: runs.csv (one row per method and person), trace-<method>.csv, config.yaml, summary.json.",
+      {{"Comparison (means over people; min and feas are the smallest over runs)", table, {}},
+       {"Plots (first person)", "", images}});
   return r;
 }
 

@@ -17,6 +17,8 @@ class SimProbe {
   explicit SimProbe(const sim::Cell& cell) noexcept : cell_(cell) {}
   double time() const noexcept { return cell_.time(); }  ///< s, the cell's clock
   Pose tcp_pose() const noexcept { return cell_.tcp_pose(); }
+  /// rad, the joints' true positions (no encoder quantisation).
+  JointVec true_q() const noexcept { return cell_.true_q(); }
   Vec3 handle_position() const noexcept { return cell_.handle_position(); }
   Vec3 hand_position() const noexcept { return cell_.hand_position(); }
   /// N, the operator's hand on the handle (of the last physics step).

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "tandem/app/guiding_runner.hpp"
+#include "tandem/app/safety_runner.hpp"
 #include "tandem/app/scenario_runner.hpp"
 #include "tandem/app/walkthrough_runner.hpp"
 #include "tandem/core/malloc_guard.hpp"
@@ -97,6 +98,26 @@ TEST(RealTimeStages, GuidingAllocatesNothingOverThePushTask) {
   const GuidingRun run = simulate_guiding(s, false, {&open}, {&close});
   EXPECT_GT(a.last_time, 10.0);
   EXPECT_GT(run.metrics.adaptations, 0) << "the adaptation ran";
+  EXPECT_EQ(a.allocations, 0) << a.periods_allocating << " of " << a.periods
+                              << " periods allocated, the first at t = " << a.first_time << " s";
+}
+
+// The safety run's stages (the simulated person, cameras and fusion, the lost-part guard, the
+// pick-and-place reference, the CBF filter, the ground truth and its 50 Hz trace) over 10 s of
+// safety-lost-hand, one person: the reaching hand is hidden from both cameras from 9.6 s, so
+// the guard grows its capsules in the last 0.4 s.
+TEST(RealTimeStages, SafetyAllocatesNothingOverTenSecondsOfTheLostHand) {
+  if (!MallocGuard::counting()) GTEST_SKIP() << "allocations cannot be counted in this build";
+  AllocationCount a;
+  OpenGuard open(a);
+  CloseGuard close(a);
+  RunOptions o = guarded(open, close, "tandem_rt_allocation_safety");
+  o.duration = 10.0;
+  Scenario s = with_options(load_scenario(model::data_dir() / "scenarios/safety-lost-hand.yaml"), o);
+  s.safety.people = 1;
+  const RunResult r = run_safety(s, o);
+  EXPECT_GT(a.periods, 9999);
+  EXPECT_GT(r.metric("cbf_guarded_cycles"), 0.0) << "the lost hand was guarded";
   EXPECT_EQ(a.allocations, 0) << a.periods_allocating << " of " << a.periods
                               << " periods allocated, the first at t = " << a.first_time << " s";
 }
