@@ -77,6 +77,9 @@ SkeletonCamera::SkeletonCamera(const SkeletonCameraParams& p) : p_(p) {
                         "finite begin < end and freeze >= 0");
     }
   }
+  // Frames in flight: those captured within the latency (jitter well beyond its std), so that
+  // capturing in a control loop does not grow the queue.
+  queue_.reserve(static_cast<std::size_t>(std::ceil((p_.latency + 10.0 * p_.latency_jitter) / p_.period)) + 16);
   X_RC_nominal_ = look_at(p_.position, p_.target);
   rng_.seed(static_cast<std::uint64_t>(p_.seed) * 0xD1B54A32D192ED03ull + 0x8CB92BA72F3D8DD7ull);
   // The calibration error, in the camera frame: X_RC_true = X_RC_nominal * delta.
@@ -234,17 +237,27 @@ void SkeletonCamera::capture_until(const HumanMotion& human, double t) {
 }
 
 std::size_t SkeletonCamera::deliver(double now, std::vector<DeliveredFrame>& out) {
-  auto mid = std::stable_partition(queue_.begin(), queue_.end(),
-                                   [&](const DeliveredFrame& f) { return f.delivery_time > now; });
-  std::vector<DeliveredFrame> ready(std::make_move_iterator(mid),
-                                    std::make_move_iterator(queue_.end()));
-  queue_.erase(mid, queue_.end());
-  std::stable_sort(ready.begin(), ready.end(),
-                   [](const DeliveredFrame& a, const DeliveredFrame& b) {
-                     return a.delivery_time < b.delivery_time;
-                   });
-  out.insert(out.end(), ready.begin(), ready.end());
-  return ready.size();
+  // In place, so that a consumer in a control loop (out with room reserved) allocates nothing:
+  // the frames due keep their queue order into out, the others theirs in the queue, then the
+  // due ones are sorted by delivery time (insertion sort: stable, and there are only a few).
+  const std::size_t first = out.size();
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < queue_.size(); ++i) {
+    if (queue_[i].delivery_time > now) {
+      if (kept != i) queue_[kept] = queue_[i];
+      ++kept;
+    } else {
+      out.push_back(queue_[i]);
+    }
+  }
+  queue_.erase(queue_.begin() + static_cast<std::ptrdiff_t>(kept), queue_.end());
+  for (std::size_t i = first + 1; i < out.size(); ++i) {
+    const DeliveredFrame f = out[i];
+    std::size_t j = i;
+    for (; j > first && out[j - 1].delivery_time > f.delivery_time; --j) out[j] = out[j - 1];
+    out[j] = f;
+  }
+  return out.size() - first;
 }
 
 std::vector<DeliveredFrame> SkeletonCamera::record(const SkeletonCameraParams& p,
