@@ -13,7 +13,8 @@ namespace tandem::app {
 class SafetyPersonStage : public runtime::Stage {
  public:
   /// `model` (the person's true radii) must outlive the stage.
-  SafetyPersonStage(const sim::HumanMotionParams& p, const model::HumanModel& model) : motion_(p), model_(model) {}
+  SafetyPersonStage(const sim::HumanMotionParams& p, const model::HumanModel& model)
+      : motion_(p), model_(model) {}
   const char* name() const noexcept override { return "person"; }
   void update(runtime::Cycle& c) noexcept override {
     motion_.evaluate(c.time, state_);

@@ -60,8 +60,8 @@ struct RunStats {
   /// the guarded axis minus the guarded radius less the true radius); <= 0 while the guard's
   /// assumption (speed and acceleration bounds, fused-velocity error) holds. -inf: never guarded.
   double max_guard_escape = -kInf;
-  double t_min_clearance = 0.0;        ///< s, when the closest approach happened
-  JointVec q_at_min;                   ///< robot at the closest approach
+  double t_min_clearance = 0.0;  ///< s, when the closest approach happened
+  JointVec q_at_min;             ///< robot at the closest approach
   std::array<Vec3, model::kSkeletonJoints> human_at_min{};
   bool feasible() const { return infeasible_cycles == 0; }
 };
@@ -72,10 +72,11 @@ struct RunStats {
 /// the 50 Hz trace. Robot and person come through the SimProbe and the person stage only.
 class SafetyTruth : public runtime::Stage {
  public:
-  SafetyTruth(const SafetyScenario& s, const std::string& method, int seed, const model::Kinematics& kin,
-              const std::vector<safety::RobotCapsuleSpec>& tool, const model::HumanModel& human,
-              const std::string& cell_mjcf, double duration, const runtime::SimProbe& probe,
-              const SafetyPersonStage& person, const PickPlaceSource& source, const SafetyStage& safety)
+  SafetyTruth(const SafetyScenario& s, const std::string& method, int seed,
+              const model::Kinematics& kin, const std::vector<safety::RobotCapsuleSpec>& tool,
+              const model::HumanModel& human, const std::string& cell_mjcf, double duration,
+              const runtime::SimProbe& probe, const SafetyPersonStage& person,
+              const PickPlaceSource& source, const SafetyStage& safety)
       : s_(s),
         kin_(kin),
         probe_(probe),
@@ -87,10 +88,13 @@ class SafetyTruth : public runtime::Stage {
         path_distance_(source.path().sample(0.005)),
         every_(std::max(1L, std::lround(1.0 / (s.filter.period * 50.0)))),  // 50 Hz traces
         trace_(std::make_unique<runtime::Recorder>(
-            std::vector<std::string>{"t", "clearance_m", "clearance_estimated_m", "clearance_mujoco_m", "rate",
-                                     "cycles", "mode", "hand_error_m", "guarded_parts", "tip_x", "tip_y", "tip_z",
-                                     "ref_x", "ref_y", "ref_z"},
-            static_cast<std::size_t>(duration / s.filter.period) / static_cast<std::size_t>(every_) + 4)) {
+            std::vector<std::string>{"t", "clearance_m", "clearance_estimated_m",
+                                     "clearance_mujoco_m", "rate", "cycles", "mode", "hand_error_m",
+                                     "guarded_parts", "tip_x", "tip_y", "tip_z", "ref_x", "ref_y",
+                                     "ref_z"},
+            static_cast<std::size_t>(duration / s.filter.period) /
+                    static_cast<std::size_t>(every_) +
+                4)) {
     stats_.method = method;
     stats_.seed = seed;
   }
@@ -111,7 +115,8 @@ class SafetyTruth : public runtime::Stage {
       if (!g.guarded || !tr.usable) continue;
       for (const Vec3& x : {tr.capsule.a, tr.capsule.b}) {
         const double d = model::closest_point_on_segment(x, g.capsule.a, g.capsule.b).distance;
-        stats_.max_guard_escape = std::max(stats_.max_guard_escape, d - (g.capsule.radius - tr.capsule.radius));
+        stats_.max_guard_escape =
+            std::max(stats_.max_guard_escape, d - (g.capsule.radius - tr.capsule.radius));
       }
     }
 
@@ -119,13 +124,14 @@ class SafetyTruth : public runtime::Stage {
     const JointVec q_true = probe_.true_q();
     truth_body_.update(q_true, JointVec::Zero(kin_.dof()));
     double clearance = kInf, hand_clearance = kInf;
-    const auto hand = static_cast<std::size_t>(
-        model::index(s_.person.right_hand ? model::BodyPart::hand_right : model::BodyPart::hand_left));
+    const auto hand = static_cast<std::size_t>(model::index(
+        s_.person.right_hand ? model::BodyPart::hand_right : model::BodyPart::hand_left));
     for (int k = 0; k < truth_body_.size(); ++k)
       for (std::size_t j = 0; j < true_body.parts.size(); ++j) {
         const auto& part = true_body.parts[j];
         if (!part.usable) continue;
-        const double d = model::capsule_distance(truth_body_.capsule(k).capsule, part.capsule).distance;
+        const double d =
+            model::capsule_distance(truth_body_.capsule(k).capsule, part.capsule).distance;
         clearance = std::min(clearance, d);
         if (j == hand || j + 1 == hand) hand_clearance = std::min(hand_clearance, d);  // + forearm
       }
@@ -152,8 +158,10 @@ class SafetyTruth : public runtime::Stage {
       if (o.camera >= 0 || !o.joints.empty()) continue;
       const double timeout = s_.fusion.camera_timeout + 0.05;
       if (t >= o.begin + timeout && t <= o.end && seen.known) ++stats_.unknown_missed;
-      if (t >= o.begin + timeout + 0.5 && t <= o.end) stats_.lost_speed_max = std::max(stats_.lost_speed_max, speed);
-      if (t >= o.begin - 0.5 && t < o.begin) stats_.speed_before_lost = std::max(stats_.speed_before_lost, speed);
+      if (t >= o.begin + timeout + 0.5 && t <= o.end)
+        stats_.lost_speed_max = std::max(stats_.lost_speed_max, speed);
+      if (t >= o.begin - 0.5 && t < o.begin)
+        stats_.speed_before_lost = std::max(stats_.speed_before_lost, speed);
     }
     last_tip_ = tip;
     if (ticks_ % every_ == 1 || every_ == 1) {
@@ -199,7 +207,8 @@ class SafetyTruth : public runtime::Stage {
     return false;
   }
 
-  void track_error(double t, const model::SkeletonFrame& truth, const estimation::FusedSkeleton& fused) {
+  void track_error(double t, const model::SkeletonFrame& truth,
+                   const estimation::FusedSkeleton& fused) {
     double worst = 0.0;
     for (int j = 0; j < model::kSkeletonJoints; ++j) {
       if (!fused.joints[j].valid) continue;
@@ -210,9 +219,11 @@ class SafetyTruth : public runtime::Stage {
     }
     stats_.fused_error_max = std::max(stats_.fused_error_max, worst);
     if (occluded(t)) stats_.occluded_error_max = std::max(stats_.occluded_error_max, worst);
-    const int hand =
-        model::index(s_.person.right_hand ? model::SkeletonJoint::hand_right : model::SkeletonJoint::hand_left);
-    hand_error_ = fused.joints[hand].valid ? (fused.joints[hand].position - truth.position[hand]).norm() : NAN;
+    const int hand = model::index(s_.person.right_hand ? model::SkeletonJoint::hand_right
+                                                       : model::SkeletonJoint::hand_left);
+    hand_error_ = fused.joints[hand].valid
+                      ? (fused.joints[hand].position - truth.position[hand]).norm()
+                      : NAN;
   }
 
   const SafetyScenario& s_;
@@ -379,16 +390,23 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       pp.seed = seed;
       SafetyPersonStage person(pp, human);
       runtime::Latest<TrackedPerson> tracked;
-      SafetyTrackingStage tracking(sc, seed, seen_human, seen_human_one_camera, human, method == SafetyMethod::ssm,
-                                   person, tracked);
+      SafetyTrackingStage tracking(sc, seed, seen_human, seen_human_one_camera, human,
+                                   method == SafetyMethod::ssm, person, tracked);
       PickPlaceSource source(sc.path, X_start.orientation, period);
       SafetyStage safety(sc, method, kin, tool, source, tracked, person.body(), ik.q);
       PathRateGovernor governor(source, safety, sc.governor_start, sc.governor_stop);
-      SafetyTruth truth(sc, name, seed, kin, tool, human, cell.mjcf(), s.duration, rig.probe, person, source, safety);
-      rig.add(o.stages_before).add(person).add(tracking).add(source).add(safety).add(governor).add(truth);
-      rig.add(o.stages_after);
-      run_with_progress(rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
-                        std::lround(s.duration / cell.physics_dt()));
+      SafetyTruth truth(sc, name, seed, kin, tool, human, cell.mjcf(), s.duration, rig.probe,
+                        person, source, safety);
+      rig.add(o.stages_before)
+          .add(person)
+          .add(tracking)
+          .add(source)
+          .add(safety)
+          .add(governor)
+          .add(truth)
+          .add(o.stages_after);
+      run_with_progress(rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress,
+                        s.duration, std::lround(s.duration / cell.physics_dt()));
       stats.push_back(truth.finish());
       if (k == 0) traces.push_back(truth.take_trace());
     }
@@ -609,10 +627,13 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
         m.infeasible_cycles, m.stop_cycles, m.guarded_cycles);
   write_run_report(
       r,
-      s.description + fmt::format("\n\n{} methods x {} people (seeds {}..{}), {:g} s each, safety layer at {:g} Hz.",
-                                  sc.methods.size(), sc.people, s.cell.seed, s.cell.seed + sc.people - 1,
-                                  s.duration, 1.0 / sc.filter.period),
-      "Files: runs.csv (one row per method and person), trace-<method>.csv, config.yaml, summary.json.",
+      s.description +
+          fmt::format(
+              "\n\n{} methods x {} people (seeds {}..{}), {:g} s each, safety layer at {:g} Hz.",
+              sc.methods.size(), sc.people, s.cell.seed, s.cell.seed + sc.people - 1, s.duration,
+              1.0 / sc.filter.period),
+      "Files: runs.csv (one row per method and person), trace-<method>.csv, config.yaml, "
+      "summary.json.",
       {{"Comparison (means over people; min and feas are the smallest over runs)", table, {}},
        {"Plots (first person)", "", images}});
   return r;

@@ -11,7 +11,8 @@ SafetyMethod parse_safety_method(const std::string& name) {
   return SafetyMethod::none;
 }
 
-safety::SafetyFilterParams SafetyStage::filter_params(safety::SafetyFilterParams p, SafetyMethod m) {
+safety::SafetyFilterParams SafetyStage::filter_params(safety::SafetyFilterParams p,
+                                                      SafetyMethod m) {
   // The baselines use the same QP without barrier rows: the same bounds and the same mapping
   // of the nominal acceleration to the joints, so only the safety behaviour differs.
   if (m != SafetyMethod::cbf) p.barriers.rows = false;
@@ -29,9 +30,9 @@ safety::PotentialFieldParams SafetyStage::field_params(const SafetyScenario& s) 
 }
 
 SafetyStage::SafetyStage(const SafetyScenario& s, SafetyMethod method, const model::Kinematics& kin,
-                         const std::vector<safety::RobotCapsuleSpec>& tool, const PickPlaceSource& source,
-                         runtime::Latest<TrackedPerson>& tracked, const model::HumanBody& always_known,
-                         const JointVec& q0)
+                         const std::vector<safety::RobotCapsuleSpec>& tool,
+                         const PickPlaceSource& source, runtime::Latest<TrackedPerson>& tracked,
+                         const model::HumanBody& always_known, const JointVec& q0)
     : s_(s),
       method_(method),
       kin_(kin),
@@ -73,14 +74,18 @@ void SafetyStage::update(runtime::Cycle& c) noexcept {
     field_.update(in, field_out_);
     if (field_out_.status == Status::invalid_input) ++counters_.stops;
     if (field_out_.capsules_in_field > 0) ++counters_.constrained;
-    q_next = field_out_.q_cmd, qd_next = field_out_.qd_cmd, clearance_est_ = field_out_.min_clearance;
-    mode_ = field_out_.status == Status::invalid_input ? safety::SafetyMode::stopping : safety::SafetyMode::nominal;
+    q_next = field_out_.q_cmd, qd_next = field_out_.qd_cmd,
+    clearance_est_ = field_out_.min_clearance;
+    mode_ = field_out_.status == Status::invalid_input ? safety::SafetyMode::stopping
+                                                       : safety::SafetyMode::nominal;
   } else {
     if (method_ == SafetyMethod::ssm) {
       // SSM judges the robot's speed at the nominal (unscaled) motion: the joint velocity that
       // the path's full-rate velocity needs (damped least squares).
-      const Eigen::Matrix3d JJt = J.topRows<3>() * J.topRows<3>().transpose() + 1e-4 * Eigen::Matrix3d::Identity();
-      const JointVec qd_nominal = J.topRows<3>().transpose() * JJt.ldlt().solve(source_.point().velocity);
+      const Eigen::Matrix3d JJt =
+          J.topRows<3>() * J.topRows<3>().transpose() + 1e-4 * Eigen::Matrix3d::Identity();
+      const JointVec qd_nominal =
+          J.topRows<3>().transpose() * JJt.ldlt().solve(source_.point().velocity);
       ssm_body_.update(q_cmd_, qd_nominal);
       safety::SsmOutput so;
       ssm_.update(ssm_body_, known ? &person_.true_radii : nullptr, s_.filter.period, so);
@@ -101,7 +106,8 @@ void SafetyStage::update(runtime::Cycle& c) noexcept {
     filter_.update(in, out_);
     if (out_.mode == safety::SafetyMode::fallback) ++counters_.infeasible;
     if (out_.mode == safety::SafetyMode::stopping && !known) ++counters_.stops;
-    if (method_ == SafetyMethod::cbf && out_.mode == safety::SafetyMode::constrained) ++counters_.constrained;
+    if (method_ == SafetyMethod::cbf && out_.mode == safety::SafetyMode::constrained)
+      ++counters_.constrained;
     q_next = out_.q_cmd, qd_next = out_.qd_cmd, mode_ = out_.mode;
     if (method_ != SafetyMethod::ssm) clearance_est_ = out_.min_clearance;
   }

@@ -31,9 +31,9 @@ SafetyMethod parse_safety_method(const std::string& name);
 
 /// What the safety layer did, in periods since the start.
 struct SafetyCounters {
-  long infeasible = 0;        ///< in the QP's fallback (infeasible)
-  long stops = 0;             ///< stopping because the person was unknown
-  long constrained = 0;       ///< an active barrier (cbf), a slowed speed (ssm), a capsule in the field
+  long infeasible = 0;   ///< in the QP's fallback (infeasible)
+  long stops = 0;        ///< stopping because the person was unknown
+  long constrained = 0;  ///< an active barrier (cbf), a slowed speed (ssm), a capsule in the field
   long protective_stops = 0;  ///< SSM red zone
 };
 
@@ -44,7 +44,8 @@ class SafetyStage : public runtime::Stage {
   /// always_known. The filters start at rest at q0.
   SafetyStage(const SafetyScenario& s, SafetyMethod method, const model::Kinematics& kin,
               const std::vector<safety::RobotCapsuleSpec>& tool, const PickPlaceSource& source,
-              runtime::Latest<TrackedPerson>& tracked, const model::HumanBody& always_known, const JointVec& q0);
+              runtime::Latest<TrackedPerson>& tracked, const model::HumanBody& always_known,
+              const JointVec& q0);
   const char* name() const noexcept override { return "safety"; }
   void update(runtime::Cycle& c) noexcept override;
 

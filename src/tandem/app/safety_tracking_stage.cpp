@@ -14,7 +14,8 @@ std::array<Pose, estimation::kMaxCameras> calibrated_poses(const SafetyScenario&
 
 }  // namespace
 
-sim::SkeletonCameraParams SafetyTrackingStage::camera_params(const SafetyScenario& s, int seed, int c) {
+sim::SkeletonCameraParams SafetyTrackingStage::camera_params(const SafetyScenario& s, int seed,
+                                                             int c) {
   sim::SkeletonCameraParams p = c == 0 ? s.primary_camera : s.secondary_camera;
   p.id = c;
   p.seed = 2 * seed + c;
@@ -27,10 +28,12 @@ sim::SkeletonCameraParams SafetyTrackingStage::camera_params(const SafetyScenari
   return p;
 }
 
-SafetyTrackingStage::SafetyTrackingStage(const SafetyScenario& s, int seed, const model::HumanModel& seen,
+SafetyTrackingStage::SafetyTrackingStage(const SafetyScenario& s, int seed,
+                                         const model::HumanModel& seen,
                                          const model::HumanModel& seen_one_camera,
                                          const model::HumanModel& true_radii, bool with_true_radii,
-                                         const SafetyPersonStage& person, runtime::Latest<TrackedPerson>& out)
+                                         const SafetyPersonStage& person,
+                                         runtime::Latest<TrackedPerson>& out)
     : s_(s),
       seen_(seen),
       seen_one_camera_(seen_one_camera),
@@ -42,7 +45,8 @@ SafetyTrackingStage::SafetyTrackingStage(const SafetyScenario& s, int seed, cons
       guard_(s.lost_part),
       true_radii_guard_(s.lost_part) {
   for (int c = 0; c < 2; ++c) cameras_.emplace_back(camera_params(s, seed, c));
-  fusion_.set_reference_lengths(true_radii.bone_length);  // measured at the first visit (sec. 6.4.3)
+  fusion_.set_reference_lengths(
+      true_radii.bone_length);  // measured at the first visit (sec. 6.4.3)
   frames_.reserve(16);
 }
 
@@ -79,9 +83,11 @@ void SafetyTrackingStage::update(runtime::Cycle& c) noexcept {
   // The larger margin while fewer cameras than configured are alive (from the fusion's camera
   // timeout on, until the next usable frame of the blind one).
   const int cameras = s_.fusion.cameras;
-  const int alive = s_.perfect_tracking ? cameras
-                                        : static_cast<int>(std::count(r.fused.camera_alive.begin(),
-                                                                      r.fused.camera_alive.begin() + cameras, true));
+  const int alive =
+      s_.perfect_tracking
+          ? cameras
+          : static_cast<int>(std::count(r.fused.camera_alive.begin(),
+                                        r.fused.camera_alive.begin() + cameras, true));
   const model::HumanModel& model = alive >= cameras ? seen_ : seen_one_camera_;
   // Lost or stale parts keep their last capsule, grown at the worst-case human speed (issue
   // 15); past the growth limit the person is unknown.

@@ -38,7 +38,8 @@ class SafetyTrackingStage : public runtime::Stage {
   /// calibration from the scenario, seeded by `seed`. Not owned: s, the models, person, out.
   SafetyTrackingStage(const SafetyScenario& s, int seed, const model::HumanModel& seen,
                       const model::HumanModel& seen_one_camera, const model::HumanModel& true_radii,
-                      bool with_true_radii, const SafetyPersonStage& person, runtime::Latest<TrackedPerson>& out);
+                      bool with_true_radii, const SafetyPersonStage& person,
+                      runtime::Latest<TrackedPerson>& out);
   const char* name() const noexcept override { return "tracking"; }
   void update(runtime::Cycle& c) noexcept override;
 
