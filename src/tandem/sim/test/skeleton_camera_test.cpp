@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
+#include "tandem/core/malloc_guard.hpp"
 #include "tandem/core/so3.hpp"
 #include "tandem/sim/human_motion.hpp"
 
@@ -37,6 +39,51 @@ TEST(SkeletonCamera, LookAtBuildsAnOpticalFrame) {
   EXPECT_NEAR((X.rotation().col(1) + Vec3::UnitZ()).norm(), 0.0, 1e-12);  // y: down
   EXPECT_THROW(look_at(Vec3(0, 0, 1), Vec3(0, 0, 3)), ConfigError);
   EXPECT_THROW(look_at(Vec3(0, 0, 1), Vec3(0, 0, 1)), ConfigError);
+}
+
+// A tracking stage polls the camera every millisecond: the frames due come in delivery order
+// (with a jitter larger than the frame period, later captures overtake earlier ones), each
+// exactly once, and polling allocates nothing once the consumer's buffer has room.
+TEST(SkeletonCamera, PolledDeliveryIsInOrderOnceEachAndAllocatesNothing) {
+  SkeletonCameraParams p = perfect_camera();
+  p.period = 0.01;
+  p.latency = 0.05;
+  p.latency_jitter = 0.02;
+  SkeletonCamera cam(p);
+  const HumanMotion& m = person();  // built before the guard
+  std::vector<DeliveredFrame> out, all;
+  out.reserve(64);
+  all.reserve(1024);
+  long allocations = 0;
+  for (int k = 1; k <= 3000; ++k) {
+    const double t = 1e-3 * k;
+    out.clear();
+    std::optional<MallocGuard> guard;
+    guard.emplace();
+    cam.capture_until(m, t);
+    cam.deliver(t, out);
+    allocations += guard->count();
+    guard.reset();
+    for (const DeliveredFrame& f : out) {
+      EXPECT_LE(f.delivery_time, t);
+      if (!all.empty()) {
+        EXPECT_GE(f.delivery_time, all.back().delivery_time);
+      }
+      all.push_back(f);
+    }
+  }
+  out.clear();
+  cam.deliver(std::numeric_limits<double>::infinity(), out);  // the ones still in flight
+  EXPECT_EQ(static_cast<long>(all.size() + out.size()), cam.counters().published);
+  ASSERT_GT(all.size(), 250u);
+  int overtaken = 0;
+  for (std::size_t i = 1; i < all.size(); ++i) overtaken += all[i].capture_time < all[i - 1].capture_time;
+  EXPECT_GT(overtaken, 0) << "the jitter should reorder some frames";
+  for (std::size_t i = 0; i < all.size(); ++i)
+    for (std::size_t j = i + 1; j < all.size(); ++j) ASSERT_NE(all[i].capture_time, all[j].capture_time);
+  if (MallocGuard::counting()) {
+    EXPECT_EQ(allocations, 0);
+  }
 }
 
 TEST(SkeletonCamera, PerfectFramesAreTheTruthSeenFromTheTruePose) {
