@@ -10,6 +10,7 @@
 /// assumes) and writes the joint set-point into the cycle's command. The person comes through
 /// the tracking stage's Latest mailbox.
 
+#include <string>
 #include <vector>
 
 #include "tandem/app/pick_place_source.hpp"
