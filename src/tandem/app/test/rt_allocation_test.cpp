@@ -8,6 +8,7 @@
 #include "tandem/app/coaching_runner.hpp"
 #include "tandem/app/excitation_runner.hpp"
 #include "tandem/app/guiding_runner.hpp"
+#include "tandem/app/safety_runner.hpp"
 #include "tandem/app/scenario_runner.hpp"
 #include "tandem/app/walkthrough_runner.hpp"
 #include "tandem/core/malloc_guard.hpp"
@@ -133,6 +134,26 @@ TEST(RealTimeStages, ToolExcitationAllocatesNothingOverTheRun) {
   const RunResult r = run_excitation(s, guarded(open, close, "tandem_rt_allocation_excitation"));
   EXPECT_GT(a.last_time, s.excitation.duration - 0.01) << "the whole excitation";
   EXPECT_GT(r.metric("samples"), 0.9 * s.excitation.duration * s.controller_rate) << "samples were kept";
+  EXPECT_EQ(a.allocations, 0) << a.periods_allocating << " of " << a.periods
+                              << " periods allocated, the first at t = " << a.first_time << " s";
+}
+
+// The safety run's stages (the simulated person, cameras and fusion, the lost-part guard, the
+// pick-and-place reference, the CBF filter, the ground truth and its 50 Hz trace) over 10 s of
+// safety-lost-hand, one person: the reaching hand is hidden from both cameras from 9.6 s, so
+// the guard grows its capsules in the last 0.4 s.
+TEST(RealTimeStages, SafetyAllocatesNothingOverTenSecondsOfTheLostHand) {
+  if (!MallocGuard::counting()) GTEST_SKIP() << "allocations cannot be counted in this build";
+  AllocationCount a;
+  OpenGuard open(a);
+  CloseGuard close(a);
+  RunOptions o = guarded(open, close, "tandem_rt_allocation_safety");
+  o.duration = 10.0;
+  Scenario s = with_options(load_scenario(model::data_dir() / "scenarios/safety-lost-hand.yaml"), o);
+  s.safety.people = 1;
+  const RunResult r = run_safety(s, o);
+  EXPECT_GT(a.periods, 9999);
+  EXPECT_GT(r.metric("cbf_guarded_cycles"), 0.0) << "the lost hand was guarded";
   EXPECT_EQ(a.allocations, 0) << a.periods_allocating << " of " << a.periods
                               << " periods allocated, the first at t = " << a.first_time << " s";
 }
