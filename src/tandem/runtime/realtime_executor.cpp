@@ -101,6 +101,7 @@ void RealtimeExecutor::reset(const JointVec& q_expected) {
   command_ = DriverCommand{q_expected, false};
   held_q_ = q_expected;
   index_ = 0;
+  last_time_ = 0.0, have_time_ = have_stamp_ = false, stamp0_ns_ = 0;
   jitter_.clear();
   events_.clear();
   setup_ = RealtimeSetup{};
@@ -186,10 +187,30 @@ void RealtimeExecutor::trip(double late_s, std::int64_t period_index) noexcept {
               "period late beyond margin", late_s);
 }
 
+double RealtimeExecutor::cell_time(Status read_status) noexcept {
+  // A stamp more than this many periods ahead is a controller restart, not lost packets
+  // (RsiDriverParams::restart_jump_periods): time goes on along the grid from there.
+  constexpr double kMaxStampGapPeriods = 25.0;
+  const double grid = have_time_ ? last_time_ + period_s_ : static_cast<double>(index_) * period_s_;
+  double t = grid;
+  // ok, or invalid_input with fresh data (a late, lost-before or restarted packet).
+  const bool fresh = read_status == Status::ok || read_status == Status::invalid_input;
+  if (pacing_ == Pacing::driver && fresh) {
+    if (!have_stamp_) stamp0_ns_ = measurement_.stamp_ns - std::llround(grid * 1e9), have_stamp_ = true;
+    const double s = static_cast<double>(measurement_.stamp_ns - stamp0_ns_) * 1e-9;
+    if (have_time_ && !(s > last_time_ && s - last_time_ <= kMaxStampGapPeriods * period_s_))
+      stamp0_ns_ = measurement_.stamp_ns - std::llround(grid * 1e9);  // repeat, restart or jump
+    else
+      t = s;
+  }
+  last_time_ = t;
+  have_time_ = true;
+  return t;
+}
+
 void RealtimeExecutor::run_one_period() noexcept {
   Cycle c;
   c.index = index_;
-  c.time = static_cast<double>(index_) * period_s_;
   c.period = period_s_;
   const std::int64_t read_start = pacing_ == Pacing::driver ? monotonic_now_ns() : 0;
   c.read_status = driver_.read(measurement_);
@@ -200,6 +221,7 @@ void RealtimeExecutor::run_one_period() noexcept {
         c.read_status != Status::ok && read_done_ns_ - read_start < period_ns_ / 2;
   }
   c.fault = c.read_status == Status::ok ? DriverFault::none : driver_.fault();
+  c.time = cell_time(c.read_status);
   c.measurement = &measurement_;
   c.command = &command_;
   c.events = &events_;

@@ -164,6 +164,12 @@ class RealtimeExecutor {
   DriverCommand command_;
   JointVec held_q_;
   std::int64_t index_ = 0;
+  // Cycle::time: under driver pacing the controller's stamps (a lost packet is a period the
+  // robot lived through), offset to start on the period grid; else index x period.
+  double cell_time(Status read_status) noexcept;
+  double last_time_ = 0.0;
+  bool have_time_ = false, have_stamp_ = false;
+  std::int64_t stamp0_ns_ = 0;
   std::int64_t read_done_ns_ = 0;  // Pacing::driver: when read() returned
   bool read_returned_early_ = false;  // Pacing::driver: it failed in under half a period
 

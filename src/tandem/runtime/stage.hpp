@@ -16,7 +16,11 @@ namespace tandem::runtime {
 /// are the group's own, and measurement and command are null: the driver is the base loop's.
 struct Cycle {
   std::int64_t index = 0;                     ///< periods since start
-  double time = 0.0;                          ///< s since start (index x period; SimExecutor: the cell's clock)
+  /// s since start. SimExecutor: the cell's clock. RealtimeExecutor: index x period when clock-
+  /// paced; driver-paced, the controller's stamps (RSI's IPOC), so a lost packet advances it
+  /// by two periods, offset to start at 0 and continued along the period grid over a repeated
+  /// stamp, a restart or a jump of more than 25 periods.
+  double time = 0.0;
   double period = 0.001;                      ///< s
   Status read_status = Status::ok;            ///< of this period's driver.read
   DriverFault fault = DriverFault::none;      ///< the driver's fault when read_status is not ok

@@ -268,6 +268,70 @@ TEST(RealtimeExecutor, DriverPacingFollowsTheDriversPeriod) {
   EXPECT_EQ(exec.jitter().count() + 1, exec.periods());  // one interval per pair of packets
 }
 
+// A driver-paced controller whose stamps come from a script (ms, as RSI's IPOC), read by hand.
+class StampDriver final : public RobotDriver {
+ public:
+  struct Packet {
+    std::int64_t stamp_ms;
+    Status status;
+    DriverFault fault;
+  };
+  explicit StampDriver(std::vector<Packet> packets) : packets_(std::move(packets)) {}
+  DriverInfo info() const override { return {"stamps", kDof, 0.004, Pacing::driver}; }
+  void start(const JointVec&) override { k_ = 0; }
+  Status read(DriverMeasurement& m) noexcept override {
+    const Packet& p = packets_[std::min(k_++, packets_.size() - 1)];
+    fault_ = p.fault;
+    if (p.status != Status::fault) m.stamp_ns = p.stamp_ms * 1'000'000;  // a fault brings no data
+    return p.status;
+  }
+  Status write(const DriverCommand&) noexcept override { return Status::ok; }
+  DriverFault fault() const noexcept override { return fault_; }
+  void stop() noexcept override {}
+
+ private:
+  std::vector<Packet> packets_;
+  std::size_t k_ = 0;
+  DriverFault fault_ = DriverFault::none;
+};
+
+class TimeStage final : public Stage {
+ public:
+  const char* name() const noexcept override { return "times"; }
+  void update(Cycle& c) noexcept override { times.push_back(c.time); }
+  std::vector<double> times;
+};
+
+// Driver-paced, the cell's clock is the controller's: a lost packet (IPOC skipped) is 8 ms, not
+// 4; a repeated stamp, a restart (stamp back) and a jump far ahead go on along the 4 ms grid, as
+// does a read that brought no data.
+TEST(RealtimeExecutor, DriverPacedTimeFollowsTheControllersStamps) {
+  const Status ok = Status::ok, late = Status::invalid_input, fault = Status::fault;
+  const DriverFault none = DriverFault::none;
+  StampDriver driver({{1000, ok, none},
+                      {1004, ok, none},
+                      {1012, late, DriverFault::lost_packet},  // one cycle lost
+                      {1016, ok, none},
+                      {1016, late, DriverFault::stale_stamp},  // repeated
+                      {40, late, DriverFault::stale_stamp},    // the controller restarted
+                      {44, ok, none},
+                      {0, fault, DriverFault::timeout},        // no data
+                      {52, ok, none},                          // its stamp, as ever
+                      {900052, ok, none},                      // 15 min ahead: not lost packets
+                      {900056, ok, none}});
+  TimeStage times;
+  times.times.reserve(16);
+  Pipeline pipeline;
+  pipeline.add(times);
+  RealtimeExecutor exec(driver, pipeline, unprivileged(0.05));
+  exec.reset(JointVec::Zero(kDof));
+  for (int k = 0; k < 11; ++k) exec.run_one_period();
+  const std::vector<double> expected = {0.000, 0.004, 0.012, 0.016, 0.020, 0.024,
+                                        0.028, 0.032, 0.036, 0.040, 0.044};
+  ASSERT_EQ(times.times.size(), expected.size());
+  for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_NEAR(times.times[k], expected[k], 1e-12) << k;
+}
+
 // A driver-paced read that fails at once (socket gone) must not make the loop spin: the
 // executor paces itself at one period per read. Without that: millions of periods in 60 ms.
 TEST(RealtimeExecutor, DriverPacedReadsThatFailAtOnceDoNotSpin) {
