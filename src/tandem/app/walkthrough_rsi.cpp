@@ -32,8 +32,9 @@ namespace wt_rsi {  // unique names: app/ is built as a unity build
 class MeasuredWalkthrough : public runtime::Stage {
  public:
   MeasuredWalkthrough(const WalkthroughStage& w, runtime::Supervisor& supervisor,
-                      const model::Kinematics& kin, double period, std::size_t rows)
-      : w_(w), supervisor_(supervisor), kin_(kin), period_(period), log_(columns(), rows) {
+                      const model::Kinematics& kin, double period, std::size_t rows,
+                      std::size_t log_rows)
+      : w_(w), supervisor_(supervisor), kin_(kin), period_(period), log_(columns(), log_rows) {
     played_.reserve(rows), played_time_.reserve(rows), played_tp_.reserve(rows);
   }
   const char* name() const noexcept override { return "walkthrough_measured"; }
@@ -99,7 +100,7 @@ class MeasuredWalkthrough : public runtime::Stage {
   int fatal() const noexcept { return fatal_.load(std::memory_order_acquire); }
 
   // Read after the executor stopped.
-  const runtime::Recorder& log() const { return log_; }
+  runtime::Recorder& log() { return log_; }
   std::array<std::uint64_t, 16> fault_counts_{};
   double fatal_time_ = 0, teach_speed_ = 0, play_speed_ = 0;
   std::int64_t periods_ = 0, held_periods_ = 0;
@@ -158,7 +159,11 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
   runtime::SupervisorParams sp = s.runtime.supervisor;
   sp.velocity_limit = robot.velocity_limits();
   runtime::Supervisor supervisor(sp);
-  wt_rsi::MeasuredWalkthrough measured(program, supervisor, kin, period, rows);
+  // signals.csv is written while the robot moves (a writer thread drains a 16 s ring), so a run
+  // that ends in a fault keeps its signals up to the fault.
+  const std::filesystem::path folder = start_run_folder(o, s);
+  constexpr std::size_t kLogRing = 4096;
+  wt_rsi::MeasuredWalkthrough measured(program, supervisor, kin, period, rows, kLogRing);
   runtime::Pipeline pipeline;
   for (runtime::Stage* st : o.stages_before) pipeline.add(*st);
   pipeline.add(supervisor);
@@ -171,6 +176,7 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
   // watchdog stops only when packets stop for as long as the driver's timeout.
   if (ep.watchdog_margin == 0.0) ep.watchdog_margin = dp.timeout;
   runtime::RealtimeExecutor executor(driver, pipeline, ep);
+  executor.add_recorder(measured.log(), folder / "signals.csv");
 
   const auto t0 = std::chrono::steady_clock::now();
   executor.start(robot.home);  // waits for the controller's first <Rob> (runtime_error if none)
@@ -184,16 +190,19 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
          wall() < time_limit)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   executor.stop();  // answers the last packet with <Stop>: the controller ends the motion there
+  executor.events().write_csv(folder / "events.csv");  // before a fault ends the run below
   const double wall_s = wall();
 
   if (measured.fatal() >= 0)
     throw std::runtime_error(fmt::format(
-        "driver rsi: fault {} at {:.3f} s: no <Rob> for {:g} s, the controller stopped the motion",
+        "driver rsi: fault {} at {:.3f} s: no <Rob> for {:g} s, the controller stopped the motion "
+        "(signals and events up to it: {})",
         runtime::to_string(static_cast<runtime::DriverFault>(measured.fatal())),
-        measured.fatal_time_, dp.timeout));
+        measured.fatal_time_, dp.timeout, folder.string()));
   if (executor.watchdog_tripped())
     throw std::runtime_error(
-        fmt::format("driver rsi: watchdog stop: a <Rob> came more than {:g} s late", dp.timeout));
+        fmt::format("driver rsi: watchdog stop: a <Rob> came more than {:g} s late (signals and "
+                    "events up to it: {})", dp.timeout, folder.string()));
 
   const PlaybackErrors pe = playback_errors(program.taught(), program.playback(), measured.played_,
                                             measured.played_time_, measured.played_tp_, 0.1);
@@ -252,9 +261,10 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
         "{} faulted control periods while teaching (first trip: {})", program.faulted_periods(),
         program.first_trip().empty() ? "none" : program.first_trip()));
 
-  r.folder = start_run_folder(o, s);
-  measured.log().write_csv(r.folder / "signals.csv");
-  executor.events().write_csv(r.folder / "events.csv");
+  r.folder = folder;
+  if (measured.log().dropped() > 0)
+    r.failed_checks.push_back(fmt::format("{} signal rows dropped: the CSV writer fell behind",
+                                          measured.log().dropped()));
   program.taught().save(r.folder / "taught_path.csv");
   write_summary(r);
   write_run_report(

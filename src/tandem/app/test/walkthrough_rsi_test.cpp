@@ -10,6 +10,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -138,6 +140,21 @@ TEST(WalkthroughRsi, ControllerThatStopsSendingEndsTheRunNamingTheDriverFault) {
     const std::string what = e.what();
     EXPECT_NE(what.find("driver rsi: fault timeout"), std::string::npos) << what;
     EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    // Nothing lost: the run folder it names has the signals (written while the robot moved)
+    // and the events up to the fault.
+    const std::string key = "events up to it: ";
+    const auto at = what.find(key);
+    ASSERT_NE(at, std::string::npos) << what;
+    const std::filesystem::path folder = what.substr(at + key.size(), what.rfind(')') - at - key.size());
+    std::ifstream signals(folder / "signals.csv");
+    std::string line, last;
+    std::size_t rows = 0;
+    for (std::getline(signals, line); std::getline(signals, line); ++rows) last = line;
+    EXPECT_GT(rows, 200u) << "about 1 s at 4 ms";  // the controller sent for 1 s
+    EXPECT_LT(std::stod(last.substr(0, last.find(','))), 2.0);
+    std::ifstream events(folder / "events.csv");
+    const std::string text((std::istreambuf_iterator<char>(events)), std::istreambuf_iterator<char>());
+    EXPECT_NE(text.find("fault_start,timeout"), std::string::npos) << text;
   }
 }
 
