@@ -52,7 +52,7 @@ SafetyStage::SafetyStage(const SafetyScenario& s, SafetyMethod method, const mod
 
 void SafetyStage::update(runtime::Cycle& c) noexcept {
   tracked_.read(person_);
-  const bool known = person_.known;
+  const bool known = person_.known && c.time - person_.time <= kMaxTrackedAge;
   // Nominal motion (eq. 6.21) from the command state.
   X_ = kin_.fk(q_cmd_);
   Jacobian6 J;

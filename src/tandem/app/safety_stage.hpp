@@ -49,6 +49,10 @@ class SafetyStage : public runtime::Stage {
               const JointVec& q0);
   const char* name() const noexcept override { return "safety"; }
   void update(runtime::Cycle& c) noexcept override;
+  /// s: a tracked person older than this is unknown (the filter stops): tracking that runs at
+  /// its own rate and stalls must not leave the robot moving against a frozen body. Three
+  /// frames at 30 Hz.
+  static constexpr double kMaxTrackedAge = 0.1;
 
   /// This period: the tip pose of the command state before the update (the PD's x), the path
   /// speed scale (SSM; 1 otherwise), the estimated clearance (m), the mode, and the person the

@@ -159,6 +159,7 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
   runtime::SupervisorParams sp = s.runtime.supervisor;
   sp.velocity_limit = robot.velocity_limits();
   runtime::Supervisor supervisor(sp);
+  program.follow(supervisor);
   // signals.csv is written while the robot moves (a writer thread drains a 16 s ring), so a run
   // that ends in a fault keeps its signals up to the fault.
   const std::filesystem::path folder = start_run_folder(o, s);
@@ -169,8 +170,8 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
   pipeline.add(supervisor);
   pipeline.add(program);
   pipeline.add(measured);
-  pipeline.add(supervisor.output_stage());
   for (runtime::Stage* st : o.stages_after) pipeline.add(*st);
+  pipeline.add(supervisor.output_stage());  // last: nothing after it may bypass the hold
   runtime::RealtimeExecutorParams ep = s.runtime.executor;
   // The controller enforces the answer deadline itself (its late limit); by default our
   // watchdog stops only when packets stop for as long as the driver's timeout.
@@ -242,6 +243,8 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
       {"overruns", "executor overruns", static_cast<double>(executor.overruns()), ""},
       {"supervisor_held_periods", "periods the supervisor held the command (no switch while teaching, faults)",
        static_cast<double>(measured.held_periods_), ""},
+      {"supervisor_held_motion_periods", "approach and playback periods held (their clock stopped)",
+       static_cast<double>(program.held_periods()), ""},
       {"supervisor_late_reads", "late or lost packets with fresh data, used",
        static_cast<double>(supervisor.late_or_lost_reads()), ""},
       {"events", "runtime events (faults start/clear, resumes, overruns)",

@@ -36,6 +36,12 @@ void WalkthroughStage::update(runtime::Cycle& c) noexcept {
     controller_.reset(m.q, m.ft);
     first_ = false;
   }
+  if (supervisor_ != nullptr && supervisor_->mode() != runtime::SupervisorMode::ok &&
+      (phase_ == Phase::approach || phase_ == Phase::playback)) {
+    t_phase_ += t - last_t_;  // the phase's clock stands while the robot is held
+    ++held_periods_;
+  }
+  last_t_ = t;
   branch_ = phase_;
   fc_ = fs_ = Vec3::Zero();
   status_ = 0;

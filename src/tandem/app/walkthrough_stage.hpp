@@ -16,6 +16,7 @@
 #include "tandem/motion/joint_playback.hpp"
 #include "tandem/motion/taught_path.hpp"
 #include "tandem/runtime/stage.hpp"
+#include "tandem/runtime/supervisor.hpp"
 #include "tandem/runtime/worker_lane.hpp"
 
 namespace tandem::app {
@@ -29,6 +30,12 @@ class WalkthroughStage : public runtime::Stage {
   WalkthroughStage(const Scenario& s, const PaintingPath& path, double period, runtime::WorkerLane& lane);
   const char* name() const noexcept override { return "walkthrough"; }
   void update(runtime::Cycle& c) noexcept override;
+  /// Behind a Supervisor (added before this stage): while it holds the robot, the approach and
+  /// the playback wait, their clock stopped, and go on from where the robot was held (else the
+  /// reference would run ahead and the resume be a dash in joint space at full speed). Not
+  /// owned. Without one (the in-process run) nothing holds.
+  void follow(const runtime::Supervisor& s) noexcept { supervisor_ = &s; }
+  long held_periods() const noexcept { return held_periods_; }
 
   /// What this period did: the phase whose step ran (`branch`) and the phase after it.
   WalkthroughPhase branch() const noexcept { return branch_; }
@@ -89,6 +96,9 @@ class WalkthroughStage : public runtime::Stage {
   WalkthroughPhase phase_ = WalkthroughPhase::teach, branch_ = WalkthroughPhase::teach;
   JointVec last_command_, approach_to_;
   double t_phase_ = 0;
+  double last_t_ = 0;
+  const runtime::Supervisor* supervisor_ = nullptr;
+  long held_periods_ = 0;  // approach and playback periods the supervisor held
   bool first_ = true, guiding_ = false, rezero_ok_ = false;
   int status_ = 0;
   long faults_ = 0;

@@ -10,7 +10,7 @@
 ///     runtime:
 ///       executor: {watchdog_margin: 0, lock_memory: true, fifo_priority: 80}
 ///       supervisor: {late_reads_to_fault: 3}
-///       rsi: {port: 49152, period: 0.004, timeout: 0.1}
+///       rsi: {period: 0.004, timeout: 0.1}
 ///       fake_rsi: {latency: 0.001, jitter: 0.0005, loss: 0, late_limit: 10, holdon: 1}
 
 #include <string>

@@ -22,10 +22,11 @@ RateGroupThread::RateGroupThread(Pipeline& pipeline, const RateGroupParams& p,
 
 RateGroupThread::~RateGroupThread() { stop(); }
 
-void RateGroupThread::start(std::int64_t base_first_deadline_ns) {
+void RateGroupThread::start(std::int64_t base_first_deadline_ns, bool loop_fifo) {
   if (running()) return;
   first_deadline_ns_ = base_first_deadline_ns + schedule_.phase * base_period_ns_;
-  index_ = 0;
+  index_ = slot_ = 0;
+  loop_fifo_ = loop_fifo;
   jitter_.clear();
   events_.clear();
   fifo_ = false;
@@ -46,16 +47,17 @@ void RateGroupThread::stop() {
 void RateGroupThread::run_one_period() noexcept {
   Cycle c;
   c.index = index_;
-  c.time = time_of(index_);
+  c.time = time_of(slot_);  // the deadline it runs for, skipped ones counted
   c.period = schedule_.period;
   c.events = &events_;
   pipeline_.run(c);
   ++index_;
+  ++slot_;
   periods_.fetch_add(1, std::memory_order_relaxed);
 }
 
 void RateGroupThread::loop() noexcept {
-  if (fifo_priority_ > 0) {
+  if (fifo_priority_ > 0 && loop_fifo_) {
     const int rc = request_fifo(fifo_priority_);
     fifo_ = rc == 0;
     fifo_errno_ = rc;
@@ -76,8 +78,9 @@ void RateGroupThread::loop() noexcept {
       const std::int64_t skipped = deadlines_passed(next, end, period_ns_);
       overruns_.fetch_add(1, std::memory_order_relaxed);
       missed_.fetch_add(static_cast<std::uint64_t>(skipped), std::memory_order_relaxed);
-      events_.add(time_of(index_ - 1), "overrun", name_, static_cast<double>(end - next) * 1e-9);
+      events_.add(time_of(slot_ - 1), "overrun", name_, static_cast<double>(end - next) * 1e-9);
       deadline = next + skipped * period_ns_;
+      slot_ += skipped;
     } else {
       deadline = next;
     }

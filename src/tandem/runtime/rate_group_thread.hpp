@@ -33,8 +33,10 @@ class RateGroupThread {
   RateGroupThread& operator=(const RateGroupThread&) = delete;
 
   /// Starts the thread with the base grid's period 0 at `base_first_deadline_ns` (CLOCK_MONOTONIC)
-  /// and returns once it has applied its priority. Resets the results. Not real-time.
-  void start(std::int64_t base_first_deadline_ns);
+  /// and returns once it has applied its priority. Resets the results. loop_fifo false: the
+  /// base loop runs without SCHED_FIFO (refused), so the group does not ask either (it would
+  /// preempt the loop). Not real-time.
+  void start(std::int64_t base_first_deadline_ns, bool loop_fifo = true);
   /// Asks the loop to end (it does after its current sleep and run).
   void request_stop() noexcept { stop_requested_.store(true, std::memory_order_release); }
   /// request_stop() and join. Idempotent.
@@ -79,7 +81,9 @@ class RateGroupThread {
 
   // Owned by the loop thread while it runs.
   std::int64_t first_deadline_ns_ = 0;
-  std::int64_t index_ = 0;
+  std::int64_t index_ = 0;  // runs
+  std::int64_t slot_ = 0;   // grid slots: runs plus the deadlines skipped after overruns
+  bool loop_fifo_ = true;
 
   std::thread thread_;
   std::atomic<bool> stop_requested_{false};

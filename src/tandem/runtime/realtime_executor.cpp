@@ -38,6 +38,8 @@ RealtimeExecutor::RealtimeExecutor(RobotDriver& driver, Pipeline& pipeline,
                       "0 (do not ask) or 1..99");
   period_ns_ = std::llround(period_s_ * 1e9);
   margin_ns_ = p_.watchdog_margin > 0.0 ? std::llround(p_.watchdog_margin * 1e9) : period_ns_;
+  max_stamp_gap_ns_ =
+      std::llround((info.max_stamp_gap > 0.0 ? info.max_stamp_gap : 25.0 * period_s_) * 1e9);
 }
 
 RealtimeExecutor::~RealtimeExecutor() { stop(); }
@@ -90,7 +92,9 @@ void RealtimeExecutor::start(const JointVec& q_expected) {
   // The groups' deadlines on the loop's grid (driver pacing has none: one from now).
   const std::int64_t grid =
       pacing_ == Pacing::clock ? first_deadline_ns() : monotonic_now_ns() + period_ns_;
-  for (auto& g : groups_) g->start(grid);
+  // setup_ is the loop thread's, published by ready_: a loop refused SCHED_FIFO must not be
+  // preempted by a group that was granted it.
+  for (auto& g : groups_) g->start(grid, setup_.fifo);
 }
 
 void RealtimeExecutor::reset(const JointVec& q_expected) {
@@ -101,7 +105,7 @@ void RealtimeExecutor::reset(const JointVec& q_expected) {
   command_ = DriverCommand{q_expected, false};
   held_q_ = q_expected;
   index_ = 0;
-  last_time_ = 0.0, have_time_ = have_stamp_ = false, stamp0_ns_ = 0;
+  last_time_ = 0.0, have_time_ = have_stamp_ = false, stamp0_ns_ = last_stamp_ns_ = 0;
   jitter_.clear();
   events_.clear();
   setup_ = RealtimeSetup{};
@@ -115,9 +119,9 @@ void RealtimeExecutor::stop() {
   stop_requested_.store(true, std::memory_order_release);
   for (auto& g : groups_) g->request_stop();
   thread_.join();
+  driver_.stop();  // at once: under driver pacing nobody answers the controller from here on
   for (auto& g : groups_) g->stop();  // each within one of its periods
   if (setup_.memory_locked) munlockall();
-  driver_.stop();
   running_.store(false, std::memory_order_release);
   for (RecorderTap& r : recorders_) r.writer->stop();  // the loops have ended: the rest
 }
@@ -179,29 +183,35 @@ std::string RealtimeExecutor::setup_message() const {
   return m;
 }
 
-void RealtimeExecutor::trip(double late_s, std::int64_t period_index) noexcept {
+void RealtimeExecutor::trip(double late_s, double time) noexcept {
   if (tripped_.load(std::memory_order_relaxed)) return;
   held_q_ = command_.q_set;  // the last command written
   tripped_.store(true, std::memory_order_release);
-  events_.add(static_cast<double>(period_index) * period_s_, "watchdog_stop",
-              "period late beyond margin", late_s);
+  events_.add(time, "watchdog_stop", "period late beyond margin", late_s);
 }
 
 double RealtimeExecutor::cell_time(Status read_status) noexcept {
-  // A stamp more than this many periods ahead is a controller restart, not lost packets
-  // (RsiDriverParams::restart_jump_periods): time goes on along the grid from there.
-  constexpr double kMaxStampGapPeriods = 25.0;
-  const double grid = have_time_ ? last_time_ + period_s_ : static_cast<double>(index_) * period_s_;
-  double t = grid;
-  // ok, or invalid_input with fresh data (a late, lost-before or restarted packet).
-  const bool fresh = read_status == Status::ok || read_status == Status::invalid_input;
-  if (pacing_ == Pacing::driver && fresh) {
-    if (!have_stamp_) stamp0_ns_ = measurement_.stamp_ns - std::llround(grid * 1e9), have_stamp_ = true;
-    const double s = static_cast<double>(measurement_.stamp_ns - stamp0_ns_) * 1e-9;
-    if (have_time_ && !(s > last_time_ && s - last_time_ <= kMaxStampGapPeriods * period_s_))
-      stamp0_ns_ = measurement_.stamp_ns - std::llround(grid * 1e9);  // repeat, restart or jump
-    else
-      t = s;
+  double t = static_cast<double>(index_) * period_s_;  // clock pacing: the grid, exactly
+  if (pacing_ == Pacing::driver) {
+    const double next = have_time_ ? last_time_ + period_s_ : t;
+    // ok, or invalid_input with fresh data (a late, lost-before or restarted packet).
+    const bool fresh = read_status == Status::ok || read_status == Status::invalid_input;
+    if (!fresh) {
+      // No data: the controller's clock is unknown; the time stands (its next stamp says).
+      t = have_time_ ? last_time_ : next;
+    } else {
+      const std::int64_t stamp = measurement_.stamp_ns;
+      const std::int64_t gap = stamp - last_stamp_ns_;  // from the last fresh stamp
+      if (have_stamp_ && gap > 0 && gap <= max_stamp_gap_ns_) {
+        t = static_cast<double>(stamp - stamp0_ns_) * 1e-9;
+      } else {
+        // The first stamp, a repeat, a restart (back) or a jump far ahead: on from the grid.
+        t = next;
+        stamp0_ns_ = stamp - std::llround(t * 1e9);
+        have_stamp_ = true;
+      }
+      last_stamp_ns_ = stamp;
+    }
   }
   last_time_ = t;
   have_time_ = true;
@@ -259,7 +269,7 @@ void RealtimeExecutor::loop() noexcept {
       sleep_until_ns(deadline);
       const std::int64_t late = monotonic_now_ns() - deadline;
       jitter_.add(late);
-      if (late > margin_ns_) trip(static_cast<double>(late) * 1e-9, index_);
+      if (late > margin_ns_) trip(static_cast<double>(late) * 1e-9, static_cast<double>(index_) * period_s_);
       run_one_period();
       const std::int64_t end = monotonic_now_ns();
       const std::int64_t next = deadline + period_ns_;
@@ -270,10 +280,9 @@ void RealtimeExecutor::loop() noexcept {
         const std::int64_t skipped = deadlines_passed(next, end, period_ns_);
         overruns_.fetch_add(1, std::memory_order_relaxed);
         missed_.fetch_add(static_cast<std::uint64_t>(skipped), std::memory_order_relaxed);
-        events_.add(static_cast<double>(index_ - 1) * period_s_, "overrun", "",
-                    static_cast<double>(over) * 1e-9);
+        events_.add(last_time_, "overrun", "", static_cast<double>(over) * 1e-9);
         if (over > margin_ns_ && !tripped_.load(std::memory_order_relaxed)) {
-          trip(static_cast<double>(over) * 1e-9, index_ - 1);  // the period that overran
+          trip(static_cast<double>(over) * 1e-9, last_time_);  // the period that overran
           command_.stop = true;  // at once: the robot must not wait for the next period
           driver_.write(command_);
         }
@@ -297,7 +306,7 @@ void RealtimeExecutor::loop() noexcept {
       if (previous >= 0) {
         const std::int64_t late = start - previous - period_ns_;
         jitter_.add(late);
-        if (late > margin_ns_) trip(static_cast<double>(late) * 1e-9, index_ - 1);
+        if (late > margin_ns_) trip(static_cast<double>(late) * 1e-9, last_time_);
       }
       previous = start;
       const std::int64_t over = end - start - period_ns_;
@@ -305,9 +314,8 @@ void RealtimeExecutor::loop() noexcept {
         overruns_.fetch_add(1, std::memory_order_relaxed);
         missed_.fetch_add(static_cast<std::uint64_t>(over / period_ns_ + 1),
                           std::memory_order_relaxed);
-        events_.add(static_cast<double>(index_ - 1) * period_s_, "overrun", "",
-                    static_cast<double>(over) * 1e-9);
-        if (over > margin_ns_) trip(static_cast<double>(over) * 1e-9, index_ - 1);
+        events_.add(last_time_, "overrun", "", static_cast<double>(over) * 1e-9);
+        if (over > margin_ns_) trip(static_cast<double>(over) * 1e-9, last_time_);
       }
     }
   }

@@ -145,7 +145,7 @@ class RealtimeExecutor {
  private:
   void loop() noexcept;
   void apply_privileges() noexcept;
-  void trip(double late_s, std::int64_t period_index) noexcept;  // logged at that period
+  void trip(double late_s, double time) noexcept;  // time: s, Cycle::time of the period  // logged at that period
 
   RobotDriver& driver_;
   Pipeline& pipeline_;
@@ -167,9 +167,10 @@ class RealtimeExecutor {
   // Cycle::time: under driver pacing the controller's stamps (a lost packet is a period the
   // robot lived through), offset to start on the period grid; else index x period.
   double cell_time(Status read_status) noexcept;
-  double last_time_ = 0.0;
+  double last_time_ = 0.0;  // s, Cycle::time of the last period run (also for our own events)
   bool have_time_ = false, have_stamp_ = false;
-  std::int64_t stamp0_ns_ = 0;
+  std::int64_t stamp0_ns_ = 0, last_stamp_ns_ = 0;
+  std::int64_t max_stamp_gap_ns_ = 0;  // a larger forward jump is a restart (DriverInfo)
   std::int64_t read_done_ns_ = 0;  // Pacing::driver: when read() returned
   bool read_returned_early_ = false;  // Pacing::driver: it failed in under half a period
 

@@ -23,6 +23,9 @@ void RecorderWriter::start() {
   if (!out_) throw std::runtime_error("cannot write " + path_.string());
   recorder_.write_header(out_);
   out_.flush();
+  // A wake-up left over from the last stop() (the thread was draining when it came).
+  while (wake_.try_acquire()) {
+  }
   stop_ = false;
   failed_ = false;
   error_.clear();

@@ -27,6 +27,9 @@ struct DriverInfo {
   int dof = 0;            ///< joints commanded and measured
   double period = 0.001;  ///< s, control period (for a driver-paced driver: the controller's)
   Pacing pacing = Pacing::clock;
+  /// s: a forward jump of the stamp larger than this is a restart of the controller's clock,
+  /// not lost packets (the executor's driver-paced Cycle::time); 0: 25 periods.
+  double max_stamp_gap = 0.0;
 };
 
 /// One measurement of the robot, as its controller reports it.

@@ -82,7 +82,11 @@ RsiDriver::RsiDriver(const RsiDriverParams& p) : p_(p) {
 
 RsiDriver::~RsiDriver() { stop(); }
 
-DriverInfo RsiDriver::info() const { return DriverInfo{"rsi", p_.dof, p_.period, Pacing::driver}; }
+DriverInfo RsiDriver::info() const {
+  // Packets keep coming while IPOC skips forward: up to the timeout that is lost packets.
+  return DriverInfo{"rsi", p_.dof, p_.period, Pacing::driver,
+                    std::max(p_.timeout, p_.restart_jump_periods * p_.period)};
+}
 
 RsiDriver::Receive RsiDriver::receive(int timeout_ms) noexcept {
   const std::int64_t deadline =

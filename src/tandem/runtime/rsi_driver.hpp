@@ -53,12 +53,12 @@ struct RsiDriverParams {
   /// Checks the values (period 4 or 12 ms, dof 1..6, port range, ...); throws ConfigError.
   void validate() const;
 
-  /// The keys a scenario sets in `cell.runtime.rsi` (the robot's address and its axis count come
-  /// from `--robot` and the robot model). Ranges are the coarse ones; validate() the rest.
+  /// The keys a scenario sets in `cell.runtime.rsi` (the robot's address and our port come from
+  /// `--robot HOST:PORT`, the axis count from the robot model). Ranges are the coarse ones;
+  /// validate() the rest.
   template <class V>
   void visit(V& v) {
     v("bind_address", bind_address);
-    v("port", port, Range::closed(0, 65535));
     v("period", period, Range::closed(0.004, 0.012), "s");
     v("timeout", timeout, Range::closed(0.004, 10.0), "s");
     v("start_timeout", start_timeout, Range::open_closed(0.0, 600.0), "s");

@@ -18,8 +18,8 @@ struct Cycle {
   std::int64_t index = 0;                     ///< periods since start
   /// s since start. SimExecutor: the cell's clock. RealtimeExecutor: index x period when clock-
   /// paced; driver-paced, the controller's stamps (RSI's IPOC), so a lost packet advances it
-  /// by two periods, offset to start at 0 and continued along the period grid over a repeated
-  /// stamp, a restart or a jump of more than 25 periods.
+  /// by two periods, offset to start at 0; a read with no data leaves it standing, and a
+  /// repeated stamp, a restart or a jump beyond DriverInfo::max_stamp_gap go on one period.
   double time = 0.0;
   double period = 0.001;                      ///< s
   Status read_status = Status::ok;            ///< of this period's driver.read

@@ -68,11 +68,10 @@ TEST(Scenario, CrossFieldChecksNameTheKey) {
 TEST(Scenario, CellRuntimeSectionIsReadCheckedAndWrittenBack) {
   const Scenario s = load_scenario(write(
       "name: t\ncell:\n  seed: 3\n  runtime:\n    executor: {watchdog_margin: 0.02, fifo_priority: 60}\n"
-      "    rsi: {port: 50000, period: 0.012, timeout: 0.5}\n    fake_rsi: {latency: 0.002, holdon: 0}\n"));
+      "    rsi: {period: 0.012, timeout: 0.5}\n    fake_rsi: {latency: 0.002, holdon: 0}\n"));
   EXPECT_EQ(s.runtime.executor.watchdog_margin, 0.02);
   EXPECT_EQ(s.runtime.executor.fifo_priority, 60);
   EXPECT_TRUE(s.runtime.executor.lock_memory);  // the default
-  EXPECT_EQ(s.runtime.rsi.port, 50000);
   EXPECT_EQ(s.runtime.rsi.period, 0.012);
   EXPECT_EQ(s.runtime.fake_rsi.latency, 0.002);
   EXPECT_EQ(s.runtime.fake_rsi.holdon, 0);
@@ -98,9 +97,9 @@ TEST(Scenario, CellRuntimeErrorsNameTheKeyTheLineAndWhatIsAllowed) {
   const std::string timeout = error_of("cell:\n  runtime:\n    rsi: {period: 0.012, timeout: 0.005}\n");
   EXPECT_NE(timeout.find("cell.runtime.rsi.timeout"), std::string::npos) << timeout;
   // A typo is an unknown key, as everywhere.
-  const std::string typo = error_of("cell:\n  runtime:\n    rsi: {prot: 50000}\n");
-  EXPECT_NE(typo.find("prot"), std::string::npos) << typo;
-  EXPECT_NE(typo.find("port"), std::string::npos) << typo;
+  const std::string typo = error_of("cell:\n  runtime:\n    rsi: {timeuot: 0.2}\n");
+  EXPECT_NE(typo.find("timeuot"), std::string::npos) << typo;
+  EXPECT_NE(typo.find("timeout"), std::string::npos) << typo;
 }
 
 }  // namespace

@@ -303,8 +303,9 @@ class TimeStage final : public Stage {
 };
 
 // Driver-paced, the cell's clock is the controller's: a lost packet (IPOC skipped) is 8 ms, not
-// 4; a repeated stamp, a restart (stamp back) and a jump far ahead go on along the 4 ms grid, as
-// does a read that brought no data.
+// 4, and 15 lost ones 64 ms; a repeated stamp, a restart (stamp back) and a jump beyond the
+// driver's max_stamp_gap (default 25 periods) go on one period; a read with no data (a timeout,
+// a duplicate datagram) leaves the time standing, so the next stamp keeps its own time.
 TEST(RealtimeExecutor, DriverPacedTimeFollowsTheControllersStamps) {
   const Status ok = Status::ok, late = Status::invalid_input, fault = Status::fault;
   const DriverFault none = DriverFault::none;
@@ -316,20 +317,36 @@ TEST(RealtimeExecutor, DriverPacedTimeFollowsTheControllersStamps) {
                       {40, late, DriverFault::stale_stamp},    // the controller restarted
                       {44, ok, none},
                       {0, fault, DriverFault::timeout},        // no data
-                      {52, ok, none},                          // its stamp, as ever
+                      {52, ok, none},                          // its own time: 8 ms after 44
                       {900052, ok, none},                      // 15 min ahead: not lost packets
-                      {900056, ok, none}});
+                      {900056, ok, none},
+                      {0, fault, DriverFault::protocol_error},  // a duplicate datagram
+                      {900060, ok, none},
+                      {900124, late, DriverFault::lost_packet}});  // 15 cycles lost
   TimeStage times;
   times.times.reserve(16);
   Pipeline pipeline;
   pipeline.add(times);
   RealtimeExecutor exec(driver, pipeline, unprivileged(0.05));
   exec.reset(JointVec::Zero(kDof));
-  for (int k = 0; k < 11; ++k) exec.run_one_period();
-  const std::vector<double> expected = {0.000, 0.004, 0.012, 0.016, 0.020, 0.024,
-                                        0.028, 0.032, 0.036, 0.040, 0.044};
+  const std::vector<double> expected = {0.000, 0.004, 0.012, 0.016, 0.020, 0.024, 0.028,
+                                        0.028, 0.036, 0.040, 0.044, 0.044, 0.048, 0.112};
+  for (std::size_t k = 0; k < expected.size(); ++k) exec.run_one_period();
   ASSERT_EQ(times.times.size(), expected.size());
   for (std::size_t k = 0; k < expected.size(); ++k) EXPECT_NEAR(times.times[k], expected[k], 1e-12) << k;
+}
+
+// Clock-paced, the time is index x period exactly (no running sum).
+TEST(RealtimeExecutor, ClockPacedTimeIsTheIndexTimesThePeriod) {
+  FakeDriver driver(fake(0.001));
+  TimeStage times;
+  times.times.reserve(10'000);
+  Pipeline pipeline;
+  pipeline.add(times);
+  RealtimeExecutor exec(driver, pipeline, unprivileged(0.05));
+  exec.reset(JointVec::Zero(kDof));
+  for (int k = 0; k < 10'000; ++k) exec.run_one_period();
+  for (int k = 0; k < 10'000; ++k) ASSERT_EQ(times.times[static_cast<std::size_t>(k)], k * 0.001) << k;
 }
 
 // A driver-paced read that fails at once (socket gone) must not make the loop spin: the
