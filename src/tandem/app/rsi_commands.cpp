@@ -101,6 +101,8 @@ std::pair<model::RobotDescription, JointVec> robot_and_start(const std::string& 
     } catch (const YAML::Exception& e) {
       throw ConfigError::file_problem(p.string(), e.what());
     }
+    if (!n.IsMap())  // e.g. garbage that parses as one scalar
+      throw ConfigError::file_problem(p.string(), "not a scenario or robot description (a map of keys)");
     if (!n["joints"]) {  // not a robot description: a scenario
       scenario = load_scenario(p);
       return {scenario->robot_description, scenario->robot_description.home};

@@ -78,6 +78,11 @@ TEST_F(RsiCli, BadInputExitsTwo) {
   EXPECT_NE(r.err.find("no_such_robot"), std::string::npos) << r.err;
   // A 7-axis robot cannot speak RSI's A1..A6.
   EXPECT_EQ(test::run_tandem("fake-controller rsi kuka_lwr4 --seconds 1", dir_).code, 2);
+  // A file that is neither a scenario nor a robot: bad input, named.
+  std::ofstream(dir_ / "garbage.yaml") << "\x01\x02 not yaml at all";
+  const auto g = test::run_tandem("fake-controller rsi garbage.yaml --seconds 1", dir_);
+  EXPECT_EQ(g.code, 2) << g.err;
+  EXPECT_NE(g.err.find("garbage.yaml"), std::string::npos) << g.err;
 }
 
 // A scenario's cell.runtime gives the fake controller its defaults; an option given wins.
