@@ -12,24 +12,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tandem/runtime/test/test_files.hpp"
+
 #include "tandem/core/malloc_guard.hpp"
 
 namespace tandem::runtime {
 namespace {
 
-std::string read_file(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Per process and test: test runs of other checkouts (and ctest -j) write at the same time.
-std::filesystem::path temp(const char* name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::filesystem::temp_directory_path() /
-         (std::to_string(::getpid()) + "_" + (info != nullptr ? info->name() : "") + "_" + name);
-}
+using test_files::temp;
+using test_files::text_of;
 
 TEST(Recorder, WritesTheCsvFormatOfTheRunFolder) {
   Recorder r({"t", "x", "flag"}, 4);
@@ -43,7 +34,7 @@ TEST(Recorder, WritesTheCsvFormatOfTheRunFolder) {
   r.add_row(row, 3);
   r.write_csv(temp("tandem_recorder_test.csv"));
   // %.9g, and "nan" for anything not finite.
-  EXPECT_EQ(read_file(temp("tandem_recorder_test.csv")),
+  EXPECT_EQ(text_of(temp("tandem_recorder_test.csv")),
             "t,x,flag\n0.001,0.333333333,1\n12345.6789,nan,nan\n2.5,nan,0\n");
   EXPECT_EQ(r.values("x").size(), 3u);
   EXPECT_DOUBLE_EQ(r.values("t")[2], 2.5);
@@ -82,8 +73,8 @@ TEST(Recorder, DrainingAtCheckpointsGivesTheSameFileAsOneWrite) {
   EXPECT_EQ(r.drain(drained), 3u);
   EXPECT_EQ(r.drain(drained), 0u);
   r.write_csv(temp("tandem_recorder_whole.csv"));
-  const std::string text = read_file(drained);
-  EXPECT_EQ(text, read_file(temp("tandem_recorder_whole.csv")));
+  const std::string text = text_of(drained);
+  EXPECT_EQ(text, text_of(temp("tandem_recorder_whole.csv")));
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 8) << "the header once, then 7 rows";
 }
 
@@ -110,7 +101,7 @@ TEST(Recorder, AWriterThreadDrainsWhileTheLoopRecords) {
   drained += r.drain(path);
   EXPECT_EQ(drained, static_cast<std::size_t>(kRows));
   r.write_csv(temp("tandem_recorder_thread_whole.csv"));
-  EXPECT_EQ(read_file(path), read_file(temp("tandem_recorder_thread_whole.csv")));
+  EXPECT_EQ(text_of(path), text_of(temp("tandem_recorder_thread_whole.csv")));
 }
 
 // The buffer is a ring: a drained row's slot takes a later row, so 3 rows of memory record 10
@@ -126,7 +117,7 @@ TEST(Recorder, DrainedSlotsTakeLaterRowsAndAFullRingDrops) {
     r.drain(drained);
     expected += std::to_string(k) + "\n";
   }
-  EXPECT_EQ(read_file(drained), expected);
+  EXPECT_EQ(text_of(drained), expected);
   EXPECT_EQ(r.rows(), 10u);
   EXPECT_EQ(r.drained(), 10u);
   EXPECT_THROW(r.values("k"), std::logic_error);

@@ -12,12 +12,17 @@
 
 #include <gtest/gtest.h>
 
+#include "tandem/runtime/test/test_files.hpp"
+
 #include "tandem/core/config.hpp"
 #include "tandem/runtime/fake_driver.hpp"
 #include "tandem/runtime/realtime_executor.hpp"
 
 namespace tandem::runtime {
 namespace recorder_writer_test {
+
+using test_files::temp;
+using test_files::text_of;
 
 constexpr int kDof = 6;
 
@@ -26,20 +31,6 @@ std::vector<std::string> lines_of(const std::filesystem::path& p) {
   std::vector<std::string> out;
   for (std::string line; std::getline(in, line);) out.push_back(line);
   return out;
-}
-
-std::string text_of(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Per process and test: test runs of other checkouts (and ctest -j) write at the same time.
-std::filesystem::path temp(const char* name) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  return std::filesystem::temp_directory_path() /
-         (std::to_string(::getpid()) + "_" + (info != nullptr ? info->name() : "") + "_" + name);
 }
 
 /// The recorder tap of the loop: one row per period (index, index / 2, time), and which periods
