@@ -97,6 +97,8 @@ RsiFakeController::RsiFakeController(const model::RobotDescription& robot, const
   q_meas_ = q_start;
   q_target_ = q_start;
   q_target_last_ = q_start;
+  q_set_last_ = q_start;
+  q_fine_ = q_start;
   qd_set_.setZero(n_);
   if (p_.use_mujoco) {
     sim::CellParams cp;
@@ -199,6 +201,7 @@ bool RsiFakeController::wait_answer(std::int64_t deadline_ns) noexcept {
 void RsiFakeController::step_robot() noexcept {
   const double dt = p_.period;
   bool limited = false;
+  q_set_last_ = q_set_;
   for (int k = 0; k < n_; ++k) {
     q_target_[k] = q_start_[k] + ak_[static_cast<std::size_t>(k)] / rsi::kDegPerRad;
     // The target's own velocity (a correction that moves every cycle, as a hand-guided or
@@ -225,9 +228,16 @@ void RsiFakeController::step_robot() noexcept {
   if (limited) ++counters_.limited;
   if (cell_ && hook_ && !connected_) return;  // the operator's script starts with the program
   if (cell_) {
-    if (hook_) hook_->before_step(*cell_);
-    cell_->command_joint_positions(q_set_);
-    cell_->run_for(dt);
+    // The drive's samples within the cycle, on the ramp to this cycle's set-point.
+    const double sample = cell_->servo_command_period();
+    const long samples = std::max(1L, std::lround(dt / sample));
+    for (long j = 1; j <= samples; ++j) {
+      if (hook_) hook_->before_step(*cell_);
+      const double f = static_cast<double>(j) / static_cast<double>(samples);
+      q_fine_ = q_set_last_ + f * (q_set_ - q_set_last_);
+      cell_->command_joint_positions(q_fine_);
+      cell_->run_for(dt / static_cast<double>(samples));
+    }
     q_meas_ = cell_->read_joint_state().q;
   } else {
     q_meas_ = q_set_;

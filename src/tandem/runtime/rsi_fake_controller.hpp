@@ -8,6 +8,9 @@
 ///     target (it brakes toward the target's velocity, not to rest);
 ///   - optionally (use_mujoco) the MuJoCo cell (sim::Cell, its joint servo and dynamics) tracks
 ///     that set-point and AIPos is the cell's measured joints; otherwise AIPos is the set-point.
+///     As a KRC's fine interpolator does, the drive gets the set-point at its own rate
+///     (servo.command_period), on a ramp from the last cycle's to this cycle's: a 4 ms step
+///     would jolt the drive 250 times a second.
 ///
 /// Until the first answer arrives it only sends (as if the robot program started RSI once the
 /// sensor side is up, the order the drivers' manuals prescribe); from then on:
@@ -147,6 +150,7 @@ class RsiFakeController {
   RsiCellHook* hook_ = nullptr;
   JointVec q_start_, q_set_, qd_set_, q_meas_, q_target_, lower_, upper_, vmax_, amax_;
   JointVec q_target_last_;  // last cycle's target (its velocity is tracked)
+  JointVec q_set_last_, q_fine_;  // the cycle's start set-point, and the drive's between them
   std::array<double, 6> ak_{};  // deg, the correction in force
   std::int64_t ipoc_ = 0;
   std::mt19937_64 rng_;

@@ -101,6 +101,8 @@ class Cell {
   void run_for(double seconds);
   double time() const noexcept;
   double physics_dt() const noexcept { return params_.physics_dt; }
+  /// s: how often the drive samples a set-point (servo.command_period).
+  double servo_command_period() const noexcept { return params_.servo.command_period; }
   long steps() const noexcept { return step_count_; }
 
   // -------- ground truth (for logs, plots and tests; a real robot would not offer these).

@@ -1,6 +1,6 @@
 // The walk-through scenario through KUKA RSI on loopback (issue 17): taught by the painter in
 // the fake controller's cell and played back through RsiDriver <-> RsiFakeController at 4 ms,
-// against the same (trimmed) scenario in-process at 1 kHz.
+// against the same scenario in-process at 1 kHz.
 #include "tandem/app/walkthrough_rsi.hpp"
 
 #include <arpa/inet.h>
@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <stdexcept>
 #include <string>
@@ -37,17 +38,10 @@ int free_udp_port() {
   return ntohs(a.sin_port);
 }
 
-/// The painting scenario cut to one 0.9 m stroke in 1.2 s (1.4 m/s peak), shorter approaches
-/// and pause: 9.5 s of teaching, rest and playback. (At the full scenario's 2 m/s the hand's
-/// force trips the walk-through interlock through RSI at 4 ms: docs/rsi.md.)
-Scenario one_stroke() {
-  Scenario s = load_scenario(model::data_dir() / "scenarios/walkthrough-painting.yaml");
-  s.walkthrough.painting.strokes = 1;
-  s.walkthrough.painting.width = 0.9;
-  s.walkthrough.painting.stroke_time = 1.2;
-  s.walkthrough.painting.approach_time = 1.0;
-  s.walkthrough.pause_time = 0.3;
-  return s;
+/// The shipped painting scenario, whole: four 1.2 m strokes at up to 2 m/s, the rest and the
+/// playback (22 s through RSI, in real time).
+Scenario painting() {
+  return load_scenario(model::data_dir() / "scenarios/walkthrough-painting.yaml");
 }
 
 RunOptions options(const char* folder, int port) {
@@ -65,7 +59,7 @@ void print(const char* what, const RunResult& r) {
 }
 
 TEST(WalkthroughRsi, TaughtAndPlayedBackThroughRsiMatchesTheInProcessRun) {
-  Scenario s = one_stroke();
+  Scenario s = painting();
   const RunResult sim = run_walkthrough(s, options("tandem_walkthrough_rsi_sim", 0));
   ASSERT_TRUE(sim.passed()) << sim.failed_checks.front();
 
@@ -76,7 +70,7 @@ TEST(WalkthroughRsi, TaughtAndPlayedBackThroughRsiMatchesTheInProcessRun) {
   // room for that on both sides, as this test measures the motion, not the deadline.
   p.late_limit = 100;
   WalkthroughFakeCell robot(s, p);
-  std::thread controller([&] { robot.controller().run(30.0); });
+  std::thread controller([&] { robot.controller().run(40.0); });
   RunResult rsi;
   try {
     RunOptions o = options("tandem_walkthrough_rsi", port);
@@ -94,38 +88,37 @@ TEST(WalkthroughRsi, TaughtAndPlayedBackThroughRsiMatchesTheInProcessRun) {
   print("in-process (1 kHz, ground truth):", sim);
   print("through RSI (4 ms, measured):", rsi);
   EXPECT_STREQ(robot.controller().stop_reason(), "stop_requested");  // our <Stop>, no fault
-  // Taught by hand and played back to the end, no interlock trip (the scenario's 1 mm painting
-  // check may fail: see the path error below).
-  for (const auto& f : rsi.failed_checks)
-    EXPECT_NE(f.find("playback path error"), std::string::npos) << f;
+  // Taught by hand and played back to the end: no interlock trip, and the scenario's checks
+  // (the 1 mm painting check among them) pass through RSI too.
+  EXPECT_TRUE(rsi.passed()) << rsi.failed_checks.front();
+  EXPECT_EQ(rsi.metric("fault_events"), 0.0);
 
-  // Taught by hand across the socket: the painter's stroke, sampled every 4 ms.
+  // Taught by hand across the socket: the painter's strokes, sampled every 4 ms.
   EXPECT_GT(rsi.metric("taught_samples"), 0.9 * sim.metric("taught_samples") / 4.0);
   EXPECT_NEAR(rsi.metric("teach_peak_speed"), sim.metric("teach_peak_speed"),
-              0.15 * sim.metric("teach_peak_speed"));
-  // Measured 12 % longer through RSI (4.13 s against 3.70 s; not yet explained, see docs/rsi.md).
+              0.1 * sim.metric("teach_peak_speed"));
   EXPECT_NEAR(rsi.metric("playback_duration_s"), sim.metric("playback_duration_s"),
-              0.2 * sim.metric("playback_duration_s"));
-  // Tolerances from the period T = 4 ms at the playback's RMS speed v (v T = 2.8 mm). RSI
-  // delays the motion against the in-process run by 2 to 4 periods: the answer is applied at
-  // the end of its cycle (T), the correction is held for a cycle (T/2 on average), and the
-  // <Rob>'s AIPos is the pose at the cycle's start (T); measured 2.9 T. The timed error grows
-  // by v times that; the distance from the taught path (a delay along the path changes only
-  // the corners) by less than half a period's travel: the 4 ms steps of the held correction.
-  const double T = 0.004, v = sim.metric("playback_speed_rms"), along = 1e3 * v * T;  // mm
-  EXPECT_NEAR(rsi.metric("playback_speed_rms"), v, 0.1 * v);
-  EXPECT_GT(rsi.metric("playback_lag_ms"), sim.metric("playback_lag_ms") + 2.0 * 1e3 * T);
-  EXPECT_LT(rsi.metric("playback_lag_ms"), sim.metric("playback_lag_ms") + 4.0 * 1e3 * T);
-  EXPECT_GT(rsi.metric("playback_timed_error_rms_mm"),
-            sim.metric("playback_timed_error_rms_mm") + 1.5 * along);
-  EXPECT_LT(rsi.metric("playback_timed_error_rms_mm"),
-            sim.metric("playback_timed_error_rms_mm") + 4.0 * along);
+              0.05 * sim.metric("playback_duration_s"));
+  // The delay RSI adds at T = 4 ms: the answer to the <Rob> of cycle k reaches the drive on a
+  // ramp over cycle k (the fine interpolator: T, against the in-process 1 kHz hold's 0.5 ms)
+  // and is seen in the AIPos of cycle k + 1, stamped with its own time. Expected +3.5 ms:
+  // between T/2 and 3T/2 more lag than in-process.
+  const double T = 0.004, v = sim.metric("playback_speed_rms");
+  EXPECT_NEAR(rsi.metric("playback_speed_rms"), v, 0.05 * v);
+  EXPECT_GT(rsi.metric("playback_lag_ms"), sim.metric("playback_lag_ms") + 0.5 * 1e3 * T);
+  EXPECT_LT(rsi.metric("playback_lag_ms"), sim.metric("playback_lag_ms") + 1.5 * 1e3 * T);
+  // The timed error is that lag at the playback's speed (both runs: v x lag within 15 %); the
+  // distance from the taught path does not grow with a delay along the path, only with the
+  // 4 ms chords of the ramp: within the painting check and 0.1 mm of the in-process run.
+  for (const RunResult* r : std::initializer_list<const RunResult*>{&sim, &rsi})
+    EXPECT_NEAR(r->metric("playback_timed_error_rms_mm"), v * r->metric("playback_lag_ms"),
+                0.15 * v * r->metric("playback_lag_ms"));
   EXPECT_NEAR(rsi.metric("playback_path_error_rms_mm"), sim.metric("playback_path_error_rms_mm"),
-              0.5 * along);
+              0.1);
 }
 
 TEST(WalkthroughRsi, ControllerThatStopsSendingEndsTheRunNamingTheDriverFault) {
-  const Scenario s = one_stroke();
+  const Scenario s = painting();
   const int port = free_udp_port();
   runtime::RsiFakeControllerParams p;
   p.sensor_port = port;
