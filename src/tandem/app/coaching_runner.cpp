@@ -349,14 +349,6 @@ class CoachingTruth : public runtime::Stage {
   runtime::Recorder trace_;
 };
 
-/// The EventLog's first controller fault events, as "name at t s, ...".
-std::string first_faults(const runtime::EventLog& events, std::size_t most) {
-  std::string kinds;
-  for (std::size_t i = 0, n = 0; i < events.size() && n < most; ++i)
-    if (std::strcmp(events[i].kind, CoachingStage::kFaultEvent) == 0)
-      kinds += fmt::format("{}{} at {:.3f} s", n++ ? ", " : "", events[i].detail, events[i].time);
-  return kinds;
-}
 
 }  // namespace
 
@@ -413,6 +405,7 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
   for (std::size_t i = 0; i < std::size(traces); ++i)
     *traces[i] = truth.trace().values(CoachingTruth::trace_channels()[i]);
   run.signals = truth.signals();
+  run.events = rig.events;
   // 3. The record, its corrections, and the segmented re-encoding (sec. 4.5.1).
   const motion::TrajectoryRecord& rec = program.record();
   for (std::size_t i = 0; i < rec.size(); ++i) run.executed.push_back(rec.pose(i).position);
@@ -652,7 +645,7 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
                                  1e3 * truth.tcp_error_.peak, c.max_tracking_error_mm));
   if (program.controller().event_count() > 0)
     failed.push_back(fmt::format("{} controller fault events ({})",
-                                 program.controller().event_count(), first_faults(rig.events, 5)));
+                                 program.controller().event_count(), rig.events.first(CoachingStage::kFaultEvent, 5)));
   if (program.failed_joins() > 0)
     failed.push_back(fmt::format("{} joined paths could not be built", program.failed_joins()));
   if (replanned) {
@@ -744,6 +737,7 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
   r.folder = start_run_folder(o, s, run.model_xml);
   write_summary(r);
   run.signals->write_csv(r.folder / "signals.csv");
+  run.events.write_csv(r.folder / "events.csv");
 
   // Shaded: correcting (phase 1); the rejoining phases are in the phase trace.
   std::vector<std::pair<double, double>> bands;
@@ -865,7 +859,7 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
     figures.push_back("baseline.svg");
   }
   write_run_report(
-      r, s.description, "Files: signals.csv, config.yaml, summary.json, model.xml.",
+      r, s.description, "Files: signals.csv, events.csv (controller faults, worker-lane jobs), config.yaml, summary.json, model.xml.",
       {{"Coaching",
         "As thesis figs. 4.4-4.9: force, stiffness, braking damper, tank; joined paths; taught and "
         "modified paths; new start and goal; manual correction vs repulsive term.",

@@ -23,6 +23,7 @@
 #include "tandem/app/coaching_paths.hpp"
 #include "tandem/app/scenario_runner.hpp"
 #include "tandem/core/types.hpp"
+#include "tandem/runtime/event_log.hpp"
 #include "tandem/runtime/recorder.hpp"
 
 namespace tandem::app {
@@ -37,6 +38,7 @@ struct CoachingRun {
       braking, tank, speed;
   std::vector<double> tank_stored, tank_drawn;  ///< J stored into / drawn from the tank each period
   std::shared_ptr<const runtime::Recorder> signals;  ///< signals.csv, at the record rate
+  runtime::EventLog events;                          ///< events.csv: the cell's events
   std::string model_xml;                             ///< the cell's MuJoCo model
   // paths (world positions)
   std::vector<Vec3> nominal;   ///< the DMP rollout of the taught path

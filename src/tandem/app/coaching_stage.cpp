@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "tandem/app/controller_events.hpp"
+
 namespace tandem::app {
 
 using interaction::CoachingPhase;
@@ -87,10 +89,7 @@ void CoachingStage::update(runtime::Cycle& c) noexcept {
   const auto& co = out_.coaching;
   phase_ = co.phase;
   // The controller's fault events into the cell's event log (each once; names are static).
-  for (; c.events && logged_ < controller_.stored_events(); ++logged_) {
-    const auto& e = controller_.event(logged_);
-    c.events->add(e.time, kFaultEvent, interaction::to_string(e.event).data());
-  }
+  post_new_events(controller_, logged_, c.events, kFaultEvent);
   history_[static_cast<std::size_t>(k_) % history_.size()] = co.admittance.setpoint;
 
   if (k_ % record_every_ == 0 && usable(status_)) record_.record(t, out_.sensing.X_WT);

@@ -127,10 +127,12 @@ RunResult run_excitation(const Scenario& s, const RunOptions& o) {
   if (fit.rank < 16) r.failed_checks.push_back(fmt::format("poor excitation: regressor rank {} < 16", fit.rank));
 
   r.folder = start_run_folder(o, s, cell.mjcf());
+  rig.events.write_csv(r.folder / "events.csv");
   interaction::write_identification_log(r.folder / "identification.csv", program.samples(), period);
   write_summary(r);
   write_run_report(r, s.description + "\n\nTool: " + tool.description,
-                   "identification.csv is the log; `tandem identify-tool identification.csv` fits it again.", {});
+                   "identification.csv is the log; `tandem identify-tool identification.csv` fits it again. "
+                   "events.csv: the cell's events.", {});
   return r;
 }
 

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "tandem/app/controller_events.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/run_output.hpp"
@@ -80,6 +81,7 @@ class GuidingProgram : public runtime::Stage {
     interaction::WalkthroughOutput out;
     controller_.update(in, out);
     cy.command->q_set = out.q_command;
+    post_new_events(controller_, posted_, cy.events, kControllerFaultEvent);
 
     // True TCP velocity (finite difference at the control rate) for the metrics.
     const Vec3 x = probe_.tcp_pose().position;
@@ -166,7 +168,8 @@ class GuidingProgram : public runtime::Stage {
   }
 
   bool done() const { return done_; }
-  void finish(double sim_time) {
+  /// `events`: the cell's log, which holds the controller's events (posted each period).
+  void finish(double sim_time, const runtime::EventLog& events) {
     auto& m = run_.metrics;
     if (!first_trip_.empty()) m.first_trip = std::string(first_trip_);
     if (!task_.paced()) {
@@ -184,9 +187,7 @@ class GuidingProgram : public runtime::Stage {
     m.port_energy = monitor_.port_energy();
     m.fault_events = static_cast<long>(controller_.event_count());
     if (controller_.stored_events() > 0) m.first_fault_time = controller_.event(0).time;
-    for (std::size_t i = 0; i < controller_.stored_events() && i < 5; ++i)
-      m.first_faults += fmt::format("{}{} at {:.3f} s", i ? ", " : "", interaction::to_string(controller_.event(i).event),
-                                    controller_.event(i).time);
+    m.first_faults = events.first(kControllerFaultEvent, 5);
     OscillationMetricsParams op;
     op.level = s_.guiding.oscillation_level;
     m.episodes = oscillation_episodes(run_.velocity, period_, op);
@@ -201,6 +202,7 @@ class GuidingProgram : public runtime::Stage {
   runtime::SimPerson& person_;
   std::string_view first_trip_;  // a static name, kept as is in the loop
   interaction::WalkthroughController controller_;
+  std::size_t posted_ = 0;  // controller events posted to the cell's log
   std::vector<Vec3> drawn_;
   PolylineDistance track_{drawn_};
   bool axes_[3] = {true, true, true};
@@ -239,7 +241,8 @@ GuidingRun simulate_guiding(const Scenario& s, bool progress, const std::vector<
       }, 400);
   run.metrics.wall_time = stats.wall_time;
   run.metrics.sim_time = cell.time();
-  program.finish(cell.time());
+  program.finish(cell.time(), rig.events);
+  run.events = rig.events;
   return run;
 }
 
@@ -320,6 +323,7 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
     for (std::size_t c = 0; c < std::size(row); ++c) log.set(c, row[c]);
   }
   log.write_csv(r.folder / "signals.csv");
+  run.events.write_csv(r.folder / "events.csv");
 
   std::vector<std::pair<double, double>> bands;
   for (const auto& e : m.episodes) bands.push_back({e.onset, e.end});
@@ -360,7 +364,7 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
                                {{"drawn path", px, py}, {"laser dot", dx, dy}}, {}}));
     figures.push_back("tracking.svg");
   }
-  write_run_report(r, s.description + "\n\nStability method: " + method, "Files: signals.csv, config.yaml, summary.json.",
+  write_run_report(r, s.description + "\n\nStability method: " + method, "Files: signals.csv, events.csv (the controller's faults), config.yaml, summary.json.",
                    {{"Stability", "As thesis fig. 3.10: velocity, detection index with its flag, inertia, tank energy (or the baseline's index).", figures}});
   return r;
 }

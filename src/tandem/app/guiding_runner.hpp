@@ -9,6 +9,7 @@
 
 #include "tandem/app/oscillation_metrics.hpp"
 #include "tandem/app/scenario_runner.hpp"
+#include "tandem/runtime/event_log.hpp"
 
 namespace tandem::app {
 
@@ -51,6 +52,7 @@ struct GuidingMetrics {
 
 struct GuidingRun {
   GuidingMetrics metrics;
+  runtime::EventLog events;  ///< the cell's events (the controller's faults among them): events.csv
   // 1 kHz traces for plots (t, velocity along the main axis, ψ, flag, inertia, tank, index, force).
   std::vector<double> force_norm;  ///< N, ‖F‖ of the contact-force estimate (what the interlock sees)
   std::vector<double> t, velocity, psi, psi_velocity, psi_acceleration, detected, inertia, tank, baseline_index, force, stiffness;

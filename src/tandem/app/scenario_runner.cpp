@@ -317,12 +317,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   // The folder is made only now: a run that never started leaves nothing behind.
   r.folder = start_run_folder(o, s, cell.mjcf());
   recorder.log().write_csv(r.folder / "signals.csv");
+  rig.events.write_csv(r.folder / "events.csv");
   write_plots(s, recorder.log(), r.folder, robot.dof());
   write_summary(r);
   write_run_report(r,
                    s.description + "\n\nRobot: " + robot.description +
                        "\nTool: " + (s.tool_description ? s.tool_description->description : "none"),
-                   "Files: config.yaml (resolved configuration), signals.csv, summary.json, "
+                   "Files: config.yaml (resolved configuration), signals.csv, events.csv, summary.json, "
                    "model.xml (open it in MuJoCo's simulate to look at the cell).",
                    {{"Cartesian tracking",
                      "Reference and actual TCP position; shaded: operator grasping.",

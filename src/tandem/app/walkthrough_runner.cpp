@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "tandem/app/controller_events.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/painting_path.hpp"
@@ -229,17 +230,14 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
   if (truth.residual_.peak > c.max_residual_force_peak)
     r.failed_checks.push_back(fmt::format("residual force peak {:.3f} N > {:g} N", truth.residual_.peak, c.max_residual_force_peak));
   if (program.faulted_periods() > 0) {
-    const auto& wt = program.controller();
-    std::string kinds;
-    for (std::size_t i = 0; i < wt.stored_events() && i < 5; ++i)
-      kinds += fmt::format("{}{} at {:.3f} s", i ? ", " : "", interaction::to_string(wt.event(i).event), wt.event(i).time);
     r.failed_checks.push_back(
         fmt::format("{} faulted control periods while teaching (first events: {}; first trip: {})", program.faulted_periods(),
-                    kinds, program.first_trip().empty() ? "none" : program.first_trip()));
+                    rig.events.first(kControllerFaultEvent, 5), program.first_trip().empty() ? "none" : program.first_trip()));
   }
 
   r.folder = start_run_folder(o, s, cell.mjcf());
   truth.log().write_csv(r.folder / "signals.csv");
+  rig.events.write_csv(r.folder / "events.csv");
   program.taught().save(r.folder / "taught_path.csv");
   write_summary(r);
 
@@ -275,7 +273,7 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
                                 {"dynamic Fz", t, col("contact_fz")}, {"static-only Fy", t, col("static_fy")}},
                                playback_band}}));
   write_run_report(r, s.description + "\n\nRobot: " + robot.description + "\nTool: " + tool.description,
-                   "Files: taught_path.csv (the recorded path), signals.csv, config.yaml, summary.json, model.xml.",
+                   "Files: taught_path.csv (the recorded path), signals.csv, events.csv (the controller's faults), config.yaml, summary.json, model.xml.",
                    {{"Paths", "The guided (taught) TCP path and its playback, seen from the panel.", {"paths.svg"}},
                     {"Teaching and playback", "Teaching, pause with re-zeroing, then playback (shaded) with nobody touching the robot: the contact estimate there is the compensation's residual.", {"teach_and_play.svg"}}});
   return r;

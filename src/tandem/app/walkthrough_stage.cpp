@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "tandem/app/controller_events.hpp"
+
 namespace tandem::app {
 
 void WalkthroughStage::PlaybackJob::run() {
@@ -51,6 +53,7 @@ void WalkthroughStage::update(runtime::Cycle& c) noexcept {
     interaction::WalkthroughOutput out;
     const Status st = controller_.update(in, out);
     c.command->q_set = out.q_command;
+    post_new_events(controller_, posted_, c.events, kControllerFaultEvent);
     last_command_ = out.q_command;
     status_ = static_cast<int>(st);
     guiding_ = out.guiding;

@@ -90,6 +90,7 @@ class WalkthroughStage : public runtime::Stage {
   double period_;
   runtime::WorkerLane& lane_;
   interaction::WalkthroughController controller_;
+  std::size_t posted_ = 0;  // controller events posted to the cell's log
   interaction::ContactSensing monitor_;
   motion::TaughtPath taught_;
   PlaybackJob build_;

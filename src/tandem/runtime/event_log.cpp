@@ -21,6 +21,14 @@ std::size_t EventLog::count(const char* kind) const noexcept {
   return n;
 }
 
+std::string EventLog::first(const char* kind, std::size_t most) const {
+  std::string text;
+  for (std::size_t i = 0, n = 0; i < size_ && n < most; ++i)
+    if (std::strcmp(events_[i].kind, kind) == 0)
+      text += fmt::format("{}{} at {:.3f} s", n++ ? ", " : "", events_[i].detail, events_[i].time);
+  return text;
+}
+
 void EventLog::write_csv(const std::filesystem::path& path) const {
   std::ofstream out(path);
   out << "time,kind,detail,value\n";

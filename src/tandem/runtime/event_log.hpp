@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace tandem::runtime {
@@ -34,6 +35,9 @@ class EventLog {
   /// events.csv of a run folder: time (s), kind, detail, value; the events added but not stored
   /// are counted in a last "dropped" row. Not real-time; std::runtime_error naming the path.
   void write_csv(const std::filesystem::path& path) const;
+  /// The first `most` stored events of this kind as "detail at t s, ..." (3 decimals), for a
+  /// run's failed-check line. Not real-time.
+  std::string first(const char* kind, std::size_t most) const;
 
  private:
   std::vector<Event> events_;

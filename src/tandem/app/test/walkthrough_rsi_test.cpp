@@ -143,7 +143,11 @@ TEST(WalkthroughRsi, ControllerThatStopsSendingEndsTheRunNamingTheDriverFault) {
     std::string line, last;
     std::size_t rows = 0;
     for (std::getline(signals, line); std::getline(signals, line); ++rows) last = line;
-    EXPECT_GT(rows, 200u) << "about 1 s at 4 ms";  // the controller sent for 1 s
+    // A row per answered period (the controller sent for 1 s of its clock: about 250, fewer
+    // when a loaded machine makes it overrun), up to the fault.
+    const auto answers = robot.controller().counters().answers;
+    EXPECT_GT(answers, 100u);
+    EXPECT_GE(static_cast<double>(rows), 0.95 * static_cast<double>(answers)) << answers << " answers";
     EXPECT_LT(std::stod(last.substr(0, last.find(','))), 2.0);
     std::ifstream events(folder / "events.csv");
     const std::string text((std::istreambuf_iterator<char>(events)), std::istreambuf_iterator<char>());

@@ -31,5 +31,19 @@ TEST(EventLog, KeepsTheFirstEventsAndTheCsvCountsTheDropped) {
   EXPECT_THROW(log.write_csv("/nonexistent-dir/events.csv"), std::runtime_error);
 }
 
+TEST(EventLog, FirstListsOnlyTheAskedKindInOrderUpToTheCount) {
+  EventLog log(8);
+  log.add(0.5, "overrun", "", 0.002);
+  log.add(1.25, "controller_fault", "interlock");
+  log.add(1.5, "driver_fault", "timeout");
+  log.add(2.0, "controller_fault", "ik_failed");
+  log.add(2.0004, "controller_fault", "bad_wrench");
+  EXPECT_EQ(log.first("controller_fault", 2), "interlock at 1.250 s, ik_failed at 2.000 s");
+  EXPECT_EQ(log.first("controller_fault", 5),
+            "interlock at 1.250 s, ik_failed at 2.000 s, bad_wrench at 2.000 s");
+  EXPECT_EQ(log.first("watchdog_stop", 5), "");
+  EXPECT_EQ(log.first("controller_fault", 0), "");
+}
+
 }  // namespace
 }  // namespace tandem::runtime

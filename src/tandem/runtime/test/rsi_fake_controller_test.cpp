@@ -35,6 +35,9 @@ struct Link {
     controller->request_stop();
     if (thread.joinable()) thread.join();
   }
+  /// `seconds`: the controller's longest run; the tests stop it once they have served their
+  /// cycles, so give room for a loaded machine's overruns (ctest -j2 beside builds: 92 of them
+  /// in 177 cycles once, and 1 s of cycles was not enough for 200 answers).
   void start(double seconds) {
     thread = std::thread([this, seconds] { controller->run(seconds); });
     driver->start(ur5().home);
@@ -64,7 +67,7 @@ struct Link {
 
 TEST(RsiFakeController, RobotFollowsTheCommandedOffsetWithinItsLimits) {
   Link link;
-  link.start(1.0);
+  link.start(3.0);
   const JointVec q0 = link.driver->q_start();
   JointVec offset = JointVec::Zero(6);
   offset[0] = 1.0;  // rad: long enough to reach the velocity limit (sqrt(a_max x 1 rad) > v_max)
@@ -137,7 +140,7 @@ HoldonRun holdon_run(int holdon) {
   p.holdon = holdon;
   p.late_limit = 20;  // far above the 2 injected ones: a loaded machine adds some
   Link link(p);
-  link.start(1.0);
+  link.start(3.0);
   const JointVec q0 = link.driver->q_start();
   double min_offset = 1e9;
   link.serve(150, [&](int i, const DriverMeasurement& m, DriverCommand& c) {
@@ -167,7 +170,7 @@ TEST(RsiFakeController, MujocoCellTracksTheCorrection) {
   RsiFakeControllerParams p;
   p.use_mujoco = true;
   Link link(p);
-  link.start(1.0);
+  link.start(3.0);
   const JointVec q0 = link.driver->q_start();
   DriverMeasurement last;
   link.serve(150, [&](int, const DriverMeasurement& m, DriverCommand& c) {
