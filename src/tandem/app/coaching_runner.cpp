@@ -859,7 +859,7 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
     figures.push_back("baseline.svg");
   }
   write_run_report(
-      r, s.description, "Files: signals.csv, events.csv (controller faults, worker-lane jobs), config.yaml, summary.json, model.xml.",
+      r, s.description, "Files: signals.csv, events.csv (the controller's faults), config.yaml, summary.json, model.xml.",
       {{"Coaching",
         "As thesis figs. 4.4-4.9: force, stiffness, braking damper, tank; joined paths; taught and "
         "modified paths; new start and goal; manual correction vs repulsive term.",

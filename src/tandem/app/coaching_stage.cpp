@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include "tandem/app/controller_events.hpp"
-
 namespace tandem::app {
 
 using interaction::CoachingPhase;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "tandem/app/coaching_paths.hpp"
+#include "tandem/app/controller_events.hpp"
 #include "tandem/app/scenario.hpp"
 #include "tandem/interaction/coaching_controller.hpp"
 #include "tandem/motion/trajectory_record.hpp"
@@ -42,9 +43,9 @@ class CoachingStage : public runtime::Stage {
   const std::vector<CoachingJoin>& joins() const noexcept { return join_.joins; }
   /// Releases whose join could not be built (the solver threw; the old path stayed the reference).
   long failed_joins() const noexcept { return failed_joins_; }
-  /// EventLog kind of the controller's fault events (detail: the event's name, time: the
-  /// controller's clock, as CoachingController::event() has it).
-  static constexpr const char* kFaultEvent = "coaching_fault";
+  /// EventLog kind of the controller's fault events: the one kind of every runner's controller
+  /// faults (controller_events.hpp).
+  static constexpr const char* kFaultEvent = kControllerFaultEvent;
 
  private:
   /// Builds the joined path of a release (eq. 4.30; it allocates) off the control period.

@@ -13,7 +13,11 @@ namespace tandem::app {
 inline constexpr const char* kControllerFaultEvent = "controller_fault";
 
 /// Posts the controller's stored events from `posted` on (then `posted` is their count); each
-/// once, with the event's static name as the detail. Real-time safe; nothing without a log.
+/// once, with the event's static name as the detail. The time is the controller's own clock
+/// (the sum of the periods it was given, counted before the event; one period after the cell's
+/// time of the same cycle, and it does not count periods the driver skipped), as its event()
+/// has it and as the runners' failed-check lines always printed it. Real-time safe; nothing
+/// without a log.
 template <class Controller>
 void post_new_events(const Controller& controller, std::size_t& posted, runtime::EventLog* log,
                      const char* kind) noexcept {

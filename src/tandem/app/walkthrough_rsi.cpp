@@ -275,7 +275,7 @@ RunResult run_walkthrough_rsi(const Scenario& s, const RunOptions& o) {
       s.description + "\n\nThrough KUKA RSI at " + fmt::format("{:g}", 1e3 * period) +
           " ms: the metrics are from the measured joints (no ground truth on this side).",
       "Files: taught_path.csv (the recorded path), signals.csv (measured; supervisor_mode 0 ok, 1 "
-      "holding, 2 stopped), events.csv (faults, resumes, overruns), config.yaml, summary.json.",
+      "holding, 2 stopped), events.csv (driver and controller faults, resumes, overruns), config.yaml, summary.json.",
       {});
   return r;
 }

@@ -13,7 +13,7 @@
 namespace tandem::runtime {
 
 struct Event {
-  double time = 0.0;          ///< s, cell time
+  double time = 0.0;          ///< s, cell time (a controller's fault: its own clock, app/controller_events.hpp)
   const char* kind = "";      ///< static string: "driver_fault", "overrun", "watchdog_stop", ...
   const char* detail = "";    ///< static string: e.g. the fault's name
   double value = 0.0;         ///< a number that goes with it (e.g. the overrun in s)

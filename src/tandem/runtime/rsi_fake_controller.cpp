@@ -129,6 +129,18 @@ RsiFakeController::RsiFakeController(const model::RobotDescription& robot, const
 }
 
 namespace {
+/// The fine interpolator needs whole drive samples in a cycle and whole physics steps in a
+/// sample: otherwise the drive would again see uneven steps, and the cell's clock would drift.
+void check_drive_samples(double period, const sim::Cell& cell) {
+  const double sample = cell.servo_command_period(), step = cell.physics_dt();
+  const auto whole = [](double x) { return std::abs(x - std::round(x)) < 1e-9 * std::max(1.0, x); };
+  if (!whole(period / sample) || !whole(sample / step))
+    throw ConfigError("RsiFakeController", "cell.servo.command_period", fmt::format("{:g}", sample),
+                      fmt::format("a whole fraction of the RSI cycle ({:g} s) and a whole multiple "
+                                  "of the physics step ({:g} s)",
+                                  period, step));
+}
+
 RsiFakeControllerParams without_own_cell(RsiFakeControllerParams p) {
   p.use_mujoco = false;  // the caller's cell replaces it
   return p;
@@ -140,6 +152,7 @@ RsiFakeController::RsiFakeController(const model::RobotDescription& robot, const
                                      RsiCellHook* hook)
     : RsiFakeController(robot, q_start, without_own_cell(p)) {
   if (!cell) throw std::invalid_argument("fake-controller: no cell");
+  check_drive_samples(p_.period, *cell);
   p_.use_mujoco = true;
   cell_ = std::move(cell);
   cell_->reset(q_start_);

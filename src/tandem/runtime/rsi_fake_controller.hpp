@@ -94,8 +94,9 @@ struct RsiFakeCounters {
 };
 
 /// What moves in the fake controller's cell beside the robot, e.g. a scenario's operator who
-/// pushes the tool (app/walkthrough_rsi.hpp). Called on the controller's thread every cycle,
-/// before the cell steps; cell time 0 is the first answer of the sensor side. Real-time safe.
+/// pushes the tool (app/walkthrough_rsi.hpp). Called on the controller's thread before each
+/// drive sample of the cell (period / servo.command_period times a cycle: 4 at 4 ms and 1 kHz);
+/// cell time 0 is the first answer of the sensor side. Real-time safe.
 class RsiCellHook {
  public:
   virtual ~RsiCellHook() = default;

@@ -99,14 +99,14 @@ TEST(WalkthroughRsi, TaughtAndPlayedBackThroughRsiMatchesTheInProcessRun) {
               0.1 * sim.metric("teach_peak_speed"));
   EXPECT_NEAR(rsi.metric("playback_duration_s"), sim.metric("playback_duration_s"),
               0.05 * sim.metric("playback_duration_s"));
-  // The delay RSI adds at T = 4 ms: the answer to the <Rob> of cycle k reaches the drive on a
-  // ramp over cycle k (the fine interpolator: T, against the in-process 1 kHz hold's 0.5 ms)
-  // and is seen in the AIPos of cycle k + 1, stamped with its own time. Expected +3.5 ms:
-  // between T/2 and 3T/2 more lag than in-process.
-  const double T = 0.004, v = sim.metric("playback_speed_rms");
+  // The delay RSI adds at T = 4 ms: the answer to the <Rob> of cycle k reaches the drive on the
+  // fine interpolator's ramp over cycle k, whose 1 kHz samples each hold their end point, so the
+  // drive has the set-point one sample (t_s = 1 ms) before the cycle ends; AIPos of cycle k + 1
+  // is stamped with its own time. Both drives sample at 1 kHz, so their hold is common:
+  // + (T - t_s) = 3 ms of lag, +- 0.5 ms (a 4 ms staircase instead gives about + T/2 and shakes).
+  const double T = 0.004, t_s = 0.001, v = sim.metric("playback_speed_rms");
   EXPECT_NEAR(rsi.metric("playback_speed_rms"), v, 0.05 * v);
-  EXPECT_GT(rsi.metric("playback_lag_ms"), sim.metric("playback_lag_ms") + 0.5 * 1e3 * T);
-  EXPECT_LT(rsi.metric("playback_lag_ms"), sim.metric("playback_lag_ms") + 1.5 * 1e3 * T);
+  EXPECT_NEAR(rsi.metric("playback_lag_ms") - sim.metric("playback_lag_ms"), 1e3 * (T - t_s), 0.5);
   // The timed error is that lag at the playback's speed (both runs: v x lag within 15 %); the
   // distance from the taught path does not grow with a delay along the path, only with the
   // 4 ms chords of the ramp: within the painting check and 0.1 mm of the in-process run.
@@ -115,6 +115,9 @@ TEST(WalkthroughRsi, TaughtAndPlayedBackThroughRsiMatchesTheInProcessRun) {
                 0.15 * v * r->metric("playback_lag_ms"));
   EXPECT_NEAR(rsi.metric("playback_path_error_rms_mm"), sim.metric("playback_path_error_rms_mm"),
               0.1);
+  // What is left once the fitted lag is taken out is not a delay: it stays small (in-process
+  // 0.07 mm, RSI 0.09-0.10 mm measured), so a shaking or distorted playback fails here.
+  EXPECT_LT(rsi.metric("playback_lag_corrected_error_rms_mm"), 0.2);
 }
 
 TEST(WalkthroughRsi, ControllerThatStopsSendingEndsTheRunNamingTheDriverFault) {

@@ -4,13 +4,17 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <optional>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "tandem/core/config.hpp"
 #include "tandem/model/data_paths.hpp"
 #include "tandem/runtime/rsi_driver.hpp"
+#include "tandem/sim/cell.hpp"
 
 namespace tandem::runtime {
 namespace {
@@ -22,14 +26,17 @@ const model::RobotDescription& ur5() {
 
 /// One link: a driver on a free port and a controller sending to it, run for `seconds`.
 struct Link {
-  explicit Link(RsiFakeControllerParams fp = {}) {
+  /// With `cell`, the controller runs that cell (and `hook`) instead of its own.
+  explicit Link(RsiFakeControllerParams fp = {}, std::unique_ptr<sim::Cell> cell = nullptr,
+                RsiCellHook* hook = nullptr) {
     RsiDriverParams dp;
     dp.port = 0;
     dp.timeout = 0.3;  // s: generous, a shared test machine may stall a process for ~0.1 s
     dp.start_timeout = 1.0;
     driver = std::make_unique<RsiDriver>(dp);
     fp.sensor_port = driver->local_port();
-    controller = std::make_unique<RsiFakeController>(ur5(), ur5().home, fp);
+    controller = cell ? std::make_unique<RsiFakeController>(ur5(), ur5().home, fp, std::move(cell), hook)
+                      : std::make_unique<RsiFakeController>(ur5(), ur5().home, fp);
   }
   ~Link() {
     controller->request_stop();
@@ -193,6 +200,59 @@ TEST(RsiFakeController, MujocoCellTracksTheCorrection) {
   EXPECT_NEAR(link.controller->q()[1], q0[1] + 0.05, 2e-3);
   EXPECT_NEAR(link.controller->q()[0], q0[0], 2e-3);
   EXPECT_FALSE(link.controller->stopped());
+}
+
+/// Records, before each drive sample, the cell's time and the set-point the drive tracks.
+struct DriveSamples : RsiCellHook {
+  explicit DriveSamples(std::size_t n) { time.reserve(n), setpoint.reserve(n); }
+  void before_step(sim::Cell& cell) noexcept override {
+    if (time.size() == time.capacity()) return;  // no allocation on the controller's thread
+    time.push_back(cell.time());
+    setpoint.push_back(cell.servo_setpoint()[0]);
+  }
+  std::vector<double> time, setpoint;
+};
+
+// The fine interpolator: the cell's drive gets a set-point every 1 ms (its command period), on
+// a ramp within each 4 ms cycle, and the cell's clock advances by exactly one cycle per cycle.
+// With the 4 ms staircase it had before, three of every four steps of the drive's set-point
+// were zero and the fourth four times as large.
+TEST(RsiFakeController, TheCellsDriveGetsARampAtItsOwnRateNotA4msStaircase) {
+  const model::RobotDescription& robot = ur5();
+  auto cell = std::make_unique<sim::Cell>(robot, std::nullopt, sim::CellParams{});
+  DriveSamples samples(4000);
+  RsiFakeControllerParams p;
+  Link link(p, std::move(cell), &samples);
+  link.start(3.0);
+  const JointVec q0 = link.driver->q_start();
+  const double rate = 0.2, T = p.period;  // rad/s on A1, well within its limits
+  int cycles = 0;
+  link.serve(200, [&](int i, const DriverMeasurement&, DriverCommand& c) {
+    c.q_set = q0;
+    c.q_set[0] += rate * T * i;
+    cycles = i + 1;
+    return true;
+  });
+  link.controller->request_stop();
+  link.join();
+  const std::size_t n = samples.time.size();
+  ASSERT_GT(n, 4u * 150u) << cycles << " cycles";
+  // Four drive samples a cycle, 1 ms apart on the cell's clock, to the last one.
+  for (std::size_t j = 1; j < n; ++j)
+    ASSERT_NEAR(samples.time[j] - samples.time[j - 1], 0.001, 1e-9) << "sample " << j;
+  // Once the interpolator has caught up with the moving correction (the middle of the run),
+  // every 1 ms step of the drive's set-point is rate x 1 ms (0.2 mrad): a ramp, not a staircase
+  // (0 and 0.8 mrad). Tolerance: AK goes as degrees with 6 decimals, 1.7e-8 rad a cycle.
+  for (std::size_t j = n / 3; j < 2 * n / 3; ++j)
+    ASSERT_NEAR(samples.setpoint[j] - samples.setpoint[j - 1], rate * 0.001, 2e-8) << "sample " << j;
+}
+
+TEST(RsiFakeController, RefusesACellWhoseDriveSamplesDoNotFitTheCycle) {
+  sim::CellParams cp;
+  cp.servo.command_period = 0.003;  // 4 ms / 3 ms: uneven drive samples
+  auto cell = std::make_unique<sim::Cell>(ur5(), std::nullopt, cp);
+  RsiFakeControllerParams p;
+  EXPECT_THROW(RsiFakeController(ur5(), ur5().home, p, std::move(cell), nullptr), ConfigError);
 }
 
 TEST(RsiFakeController, RejectsBadParameters) {
