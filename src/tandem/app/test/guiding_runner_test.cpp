@@ -108,6 +108,24 @@ TEST(GuidingRunner, OneDofAcceptanceHoldsOnSeedsOneToSix) {
   }
 }
 
+// The shipped brushing scenario (thesis sec. 3.5.2, mode 1) passes its own checks on seeds 1-3:
+// completed, no controller fault, passive, and the strong grip does make the adaptation act.
+// With the former 12 kN/m grip every seed tripped the interlock at the first step towards the
+// robot (2.25 s): the robot overshot the hand at its acceleration bound along x.
+TEST(GuidingRunner, ShippedBrushingCompletesWithoutFaultOnSeedsOneToThree) {
+  for (int seed = 1; seed <= 3; ++seed) {
+    Scenario s = load_scenario(std::filesystem::path(TANDEM_DATA_DIR) / "scenarios/oscillation-brushing.yaml");
+    s.cell.seed = seed;
+    const GuidingRun run = simulate_guiding(s);
+    const auto& m = run.metrics;
+    EXPECT_TRUE(m.completed) << "seed " << seed;
+    EXPECT_EQ(m.fault_events, 0) << "seed " << seed << ": " << m.first_faults;
+    EXPECT_GT(m.adaptations, 0) << "seed " << seed;
+    EXPECT_GT(m.max_inertia, 1.0) << "seed " << seed;
+    expect_passive(run, "seed " + std::to_string(seed));
+  }
+}
+
 TEST(GuidingRunner, BaselinesAlsoStopTheOscillationOnTheSameOperator) {
   for (const char* method : {"vibration_index", "fft_index"}) {
     const GuidingRun run = simulate_guiding(push_scenario(method));
