@@ -16,6 +16,8 @@ std::string_view to_string(InterlockTrip t) noexcept {
       return "force_without_motion";
     case InterlockTrip::motion_without_force:
       return "motion_without_force";
+    case InterlockTrip::max_torque:
+      return "max_torque";
   }
   return "unknown";
 }
@@ -38,7 +40,8 @@ Status Interlocks::check(bool enabling, double force, double torque, double spee
     return Status::fault;
   }
   if (force > p_.max_contact_force || torque > p_.max_contact_torque) {
-    trip_ = InterlockTrip::max_force;
+    // Named for what tripped: a long tool turns a moderate hand force into the torque limit.
+    trip_ = force > p_.max_contact_force ? InterlockTrip::max_force : InterlockTrip::max_torque;
     latched_ = true;
     return Status::fault;
   }

@@ -37,7 +37,8 @@ enum class InterlockTrip : std::uint8_t {
   enabling_released,
   max_force,
   force_without_motion,
-  motion_without_force
+  motion_without_force,
+  max_torque,  ///< the contact torque about the TCP beyond max_contact_torque (force within its limit)
 };
 std::string_view to_string(InterlockTrip t) noexcept;
 

@@ -24,6 +24,11 @@ TEST(Interlocks, TripsLatchAndName) {
   EXPECT_EQ(il.trip(), InterlockTrip::max_force);
   EXPECT_EQ(il.check(true, 0, 0, 0, 0.001), Status::fault) << "latched";
   il.reset();
+  // A torque beyond its limit with the force within its own is named for the torque.
+  EXPECT_EQ(il.check(true, 80, p.max_contact_torque + 1, 0.1, 0.001), Status::fault);
+  EXPECT_EQ(il.trip(), InterlockTrip::max_torque);
+  EXPECT_EQ(to_string(il.trip()), "max_torque");
+  il.reset();
   Status s = Status::ok;
   for (int k = 0; k < 400 && s == Status::ok; ++k)
     s = il.check(true, 40, 0, 0.0, 0.001);  // pushing a blocked robot
