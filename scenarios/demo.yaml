@@ -29,4 +29,9 @@ operator:
   # Hand-intent offset from the handle's reference point (world frame, m): the push.
   push: [[3, 0, 0, 0], [5, 0, 0.02, 0], [8, 0.02, 0.0, -0.01], [12, -0.01, 0.0, 0.01], [16, 0, 0, 0]]
 checks:
+  # The application's tolerance, not a measured bound: a spray path (fan ~0.1 m wide) tolerates
+  # 5 mm. Measured 0.60 mm max, 0.30 mm RMS, the same for every seed (the seed moves only the F/T
+  # noise, which a position-controlled robot does not use): the drive's 2.5 ms delay at the
+  # path's 0.16 m/s peak is 0.4 mm, the rest is the push against the servo. A change of that is
+  # caught by the golden summaries (tests/golden), not by this check.
   max_tcp_error_mm: 5.0

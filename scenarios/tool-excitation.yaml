@@ -13,7 +13,11 @@ cell: {seed: 1}
 excitation:
   duration: 10            # s
   amplitude_scale: 1.0
+  # Limits from what the fit is for, the tool compensation (thesis eq. 2.3-2.8) with its
+  # deadbands (1 N, 0.1 N·m): an error that leaves less than half a deadband of gravity residual
+  # is invisible to the admittance. Mass: 2 % of 2 kg is 0.39 N (< 0.5 N). COM: 2.5 mm at 2 kg is
+  # 0.049 N·m (< 0.05 N·m). Measured (seeds 1-3): 0.05-0.06 % and 0.46 mm.
   max_mass_error_percent: 2
-  max_com_error_mm: 5
+  max_com_error_mm: 2.5
   sensing:
     estimator: {snap_density: 1.0e8, angular_snap_density: 1.0e8, position_noise: 1.0e-6, orientation_noise: 1.0e-6}

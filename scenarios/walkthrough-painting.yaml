@@ -39,6 +39,11 @@ controller:
 playback: {speed_scale: 1.0}
 pause_time: 1.0          # s: rest, re-zero, then play back
 checks:
+  # Path error RMS of the playback from the taught path: the painter's tolerance (the spray fan
+  # is ~0.1 m wide, a painting robot's path repeatability ~0.5-1 mm), not a measured bound.
+  # Measured 0.030 mm in-process and 0.05 mm through RSI (docs/rsi.md, whose test bounds the
+  # difference to 0.1 mm); the timed error has its own limit from the drive delay
+  # (playback_timed_error_limit_mm in the summary).
   max_playback_error_mm: 1.0
   max_residual_force_rms: 1.0
   max_residual_force_peak: 3.0
