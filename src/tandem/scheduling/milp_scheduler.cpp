@@ -1,5 +1,6 @@
 #include "tandem/scheduling/milp_scheduler.hpp"
 #include "tandem/core/numbers.hpp"
+#include "tandem/scheduling/milp_model.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,35 +39,18 @@ struct Builder {
 
 }  // namespace
 
-Schedule solve_schedule(const TaskModel& m, const PlanContext& ctx, const MilpParams& p,
-                        MilpStats* stats) {
-  validate_params(p, "MilpParams");
+namespace detail {
+
+void build_layer_one_milp(const TaskModel& m, const PlanContext& ctx, double upper,
+                          LayerOneMilp& out) {
   const int n = m.task_count(), nw = m.worker_count();
-  std::vector<int> pend;
+  std::vector<int>& pend = out.pend;
+  pend.clear();
   for (int i = 0; i < n; ++i)
     if (ctx.is_pending(i)) pend.push_back(i);
-  if (pend.empty()) {
-    Schedule s = build_schedule(m, {}, std::vector<int>(u(n), -1), ctx);
-    s.status = Status::ok;
-    s.proven_optimal = true;
-    s.best_bound = s.objective;
-    return s;
-  }
-  for (int i : pend) {
-    bool any = false;
-    for (int w = 0; w < nw; ++w) any = any || ctx.allowed(m, i, w);
-    if (!any) {
-      Schedule s;
-      s.status = Status::infeasible;
-      return s;
-    }
-  }
 
-  // Warm start and horizon: any feasible schedule bounds c by its objective minus the least
-  // possible cost, so every start and end lies in [0, H] and M = H suffices.
-  Schedule warm = greedy_schedule(m, ctx, false);
-  const Schedule warm2 = greedy_schedule(m, ctx, true);
-  if (warm2.objective < warm.objective) warm = warm2;
+  // Horizon: any feasible schedule bounds c by its objective minus the least possible cost,
+  // so every start and end lies in [0, H] and M = H suffices.
   double min_cost = 0.0, ready_max = ctx.now;
   for (int i : pend) {
     double c = kInf;
@@ -75,8 +59,8 @@ Schedule solve_schedule(const TaskModel& m, const PlanContext& ctx, const MilpPa
     min_cost += c;
   }
   for (int w = 0; w < nw; ++w) ready_max = std::max(ready_max, ctx.ready(w));
-  double horizon = warm.objective - min_cost;
-  if (!p.warm_start) {
+  double horizon = upper - min_cost;
+  if (!std::isfinite(upper)) {
     horizon = ready_max;
     for (int i : pend) {
       double d = 0.0;
@@ -86,6 +70,7 @@ Schedule solve_schedule(const TaskModel& m, const PlanContext& ctx, const MilpPa
     }
   }
   horizon += 1e-6 * std::max(1.0, horizon);  // slack so the warm start is strictly inside
+  out.horizon = horizon;
 
   // Heads (earliest starts) and tails (least time after an end) bound every start:
   // s_i in [head_i, H - tail_i - min_w t_iw], which gives each disjunction its own small M.
@@ -108,8 +93,10 @@ Schedule solve_schedule(const TaskModel& m, const PlanContext& ctx, const MilpPa
   auto latest_end = [&](int i) { return horizon - tail[u(i)]; };
 
   // Columns: x_iw, s_i, c, y_ij.
-  std::vector<std::vector<int>> xcol(u(n), std::vector<int>(u(nw), -1));
-  std::vector<int> scol(u(n), -1);
+  auto& xcol = out.xcol;
+  auto& scol = out.scol;
+  xcol.assign(u(n), std::vector<int>(u(nw), -1));
+  scol.assign(u(n), -1);
   std::vector<double> col_lo, col_hi, obj;
   std::vector<char> is_int;
   auto add_col = [&](double lo, double hi, double c, bool integer) {
@@ -124,13 +111,13 @@ Schedule solve_schedule(const TaskModel& m, const PlanContext& ctx, const MilpPa
       if (ctx.allowed(m, i, w)) xcol[u(i)][u(w)] = add_col(0.0, 1.0, m.cost(i, w), true);
   for (int i : pend)
     scol[u(i)] = add_col(head[u(i)], std::max(head[u(i)], latest_end(i) - dmin[u(i)]), 0.0, false);
-  const int ccol = add_col(ready_max, horizon, 1.0, false);
+  const int ccol = out.ccol = add_col(ready_max, horizon, 1.0, false);
 
-  const auto reach = m.transitive_predecessors();
-  struct Pair {
-    int i, j, col;
-  };
-  std::vector<Pair> pairs;
+  out.reach = m.transitive_predecessors();
+  const auto& reach = out.reach;
+  using Pair = LayerOneMilp::Pair;
+  auto& pairs = out.pairs;
+  pairs.clear();
   for (std::size_t a = 0; a < pend.size(); ++a)
     for (std::size_t b = a + 1; b < pend.size(); ++b) {
       const int i = pend[a], j = pend[b];
@@ -232,20 +219,92 @@ Schedule solve_schedule(const TaskModel& m, const PlanContext& ctx, const MilpPa
   CoinPackedMatrix matrix(false, b.rows.data(), b.cols.data(), b.vals.data(),
                           static_cast<CoinBigIndex>(b.vals.size()));
   matrix.setDimensions(static_cast<int>(b.row_lo.size()), ncols);
-  OsiClpSolverInterface solver;
+  OsiClpSolverInterface& solver = out.solver;
   solver.messageHandler()->setLogLevel(0);
   solver.loadProblem(matrix, col_lo.data(), col_hi.data(), obj.data(), b.row_lo.data(),
                      b.row_hi.data());
   for (int c = 0; c < ncols; ++c)
     if (is_int[u(c)]) solver.setInteger(c);
-  if (stats) {
-    stats->columns = ncols;
-    stats->rows = static_cast<int>(b.row_lo.size());
-    stats->binaries = static_cast<int>(std::count(is_int.begin(), is_int.end(), 1));
-    stats->sequencing_pairs = static_cast<int>(pairs.size());
+  // Names: CBC's MIP start (CbcModel::setMIPStart) finds its columns by name.
+  solver.setIntParam(OsiNameDiscipline, 1);
+  for (int i : pend) {
+    solver.setColName(scol[u(i)], fmt::format("s{}", i));
+    for (int w = 0; w < nw; ++w)
+      if (xcol[u(i)][u(w)] >= 0) solver.setColName(xcol[u(i)][u(w)], fmt::format("x{}_{}", i, w));
   }
+  solver.setColName(ccol, "c");
+  for (const Pair& pr : pairs) solver.setColName(pr.col, fmt::format("y{}_{}", pr.i, pr.j));
+  out.stats.columns = ncols;
+  out.stats.rows = static_cast<int>(b.row_lo.size());
+  out.stats.binaries = static_cast<int>(std::count(is_int.begin(), is_int.end(), 1));
+  out.stats.sequencing_pairs = static_cast<int>(pairs.size());
+}
 
-  CbcModel model(solver);
+std::vector<std::pair<std::string, double>> integer_start(const LayerOneMilp& milp,
+                                                          const Schedule& s) {
+  std::vector<std::pair<std::string, double>> v;
+  for (int i : milp.pend)
+    for (std::size_t w = 0; w < milp.xcol[u(i)].size(); ++w)
+      if (milp.xcol[u(i)][w] >= 0)
+        v.emplace_back(milp.solver.getColName(milp.xcol[u(i)][w]),
+                       s.worker_of[u(i)] == static_cast<int>(w) ? 1.0 : 0.0);
+  // On different workers both values of y are feasible (the rows are relaxed by x).
+  for (const auto& pr : milp.pairs)
+    v.emplace_back(milp.solver.getColName(pr.col),
+                   s.start_of[u(pr.i)] < s.start_of[u(pr.j)] ? 1.0 : 0.0);
+  return v;
+}
+
+Schedule schedule_of_solution(const TaskModel& m, const PlanContext& ctx, const LayerOneMilp& milp,
+                              const double* x) {
+  std::vector<int> assign(u(m.task_count()), -1);
+  for (int i : milp.pend)
+    for (std::size_t w = 0; w < milp.xcol[u(i)].size(); ++w)
+      if (milp.xcol[u(i)][w] >= 0 && x[milp.xcol[u(i)][w]] > 0.5)
+        assign[u(i)] = static_cast<int>(w);
+  std::vector<int> order = milp.pend;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int c) {
+    const double sa = x[milp.scol[u(a)]], sc = x[milp.scol[u(c)]];
+    if (std::abs(sa - sc) > 1e-7) return sa < sc;
+    return milp.reach[u(c)][u(a)] != 0;  // equal starts: a predecessor first
+  });
+  return build_schedule(m, order, assign, ctx);
+}
+
+}  // namespace detail
+
+Schedule solve_schedule(const TaskModel& m, const PlanContext& ctx, const MilpParams& p,
+                        MilpStats* stats) {
+  validate_params(p, "MilpParams");
+  const int n = m.task_count(), nw = m.worker_count();
+  std::vector<int> pend;
+  for (int i = 0; i < n; ++i)
+    if (ctx.is_pending(i)) pend.push_back(i);
+  if (pend.empty()) {
+    Schedule s = build_schedule(m, {}, std::vector<int>(u(n), -1), ctx);
+    s.status = Status::ok;
+    s.proven_optimal = true;
+    s.best_bound = s.objective;
+    return s;
+  }
+  for (int i : pend) {
+    bool any = false;
+    for (int w = 0; w < nw; ++w) any = any || ctx.allowed(m, i, w);
+    if (!any) {
+      Schedule s;
+      s.status = Status::infeasible;
+      return s;
+    }
+  }
+  // Warm start (the better of two greedy list schedules) and horizon.
+  Schedule warm = greedy_schedule(m, ctx, false);
+  const Schedule warm2 = greedy_schedule(m, ctx, true);
+  if (warm2.objective < warm.objective) warm = warm2;
+  detail::LayerOneMilp milp;
+  detail::build_layer_one_milp(m, ctx, p.warm_start ? warm.objective : kNaN, milp);
+  if (stats) *stats = milp.stats;
+
+  CbcModel model(milp.solver);
   model.setLogLevel(0);
   model.messageHandler()->setLogLevel(0);
   // The greedy schedule enters as a cutoff, not as an incumbent: CbcMain1 with a solution set
@@ -293,17 +352,7 @@ Schedule solve_schedule(const TaskModel& m, const PlanContext& ctx, const MilpPa
     return out;
   }
   // Left shift: the MILP's assignment and order, each task as early as possible.
-  std::vector<int> assign(u(n), -1);
-  for (int i : pend)
-    for (int w = 0; w < nw; ++w)
-      if (xcol[u(i)][u(w)] >= 0 && x[xcol[u(i)][u(w)]] > 0.5) assign[u(i)] = w;
-  std::vector<int> order = pend;
-  std::stable_sort(order.begin(), order.end(), [&](int a, int c) {
-    const double sa = x[scol[u(a)]], sc = x[scol[u(c)]];
-    if (std::abs(sa - sc) > 1e-7) return sa < sc;
-    return reach[u(c)][u(a)] != 0;  // equal starts: a predecessor first
-  });
-  out = build_schedule(m, order, assign, ctx);
+  out = detail::schedule_of_solution(m, ctx, milp, x);
   out.proven_optimal = model.isProvenOptimal();
   out.status = out.status == Status::ok ? (out.proven_optimal ? Status::ok : Status::not_converged)
                                         : out.status;
