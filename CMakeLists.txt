@@ -78,7 +78,8 @@ set(TANDEM_PCH_HEADERS <algorithm> <array> <cmath> <cstdint> <filesystem> <funct
 option(TANDEM_UNITY "Unity builds (8 sources per translation unit)" ON)
 set(TANDEM_UNITY_SKIP
     motion/quaternion_dmp.cpp motion/taught_path.cpp prediction/test/segmentation_test.cpp
-    scheduling/line_simulation.cpp scheduling/milp_scheduler.cpp scheduling/schedule.cpp
+    scheduling/line_simulation.cpp scheduling/milp_scheduler.cpp scheduling/replan.cpp
+    scheduling/schedule.cpp
     interaction/test/tool_identification_test.cpp app/schedule_command.cpp
     app/scheduling_runner.cpp)
 list(TRANSFORM TANDEM_UNITY_SKIP PREPEND ${PROJECT_SOURCE_DIR}/src/tandem/)

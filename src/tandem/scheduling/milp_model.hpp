@@ -11,17 +11,17 @@
 namespace tandem::scheduling::detail {
 
 struct LayerOneMilp {
-  std::vector<int> pend;                   ///< pending tasks
-  std::vector<std::vector<int>> xcol;      ///< [task][worker] column of x_iw, -1 if none
-  std::vector<int> scol;                   ///< [task] column of s_i, -1 if not pending
-  int ccol = -1;                           ///< column of c
+  std::vector<int> pend;               ///< pending tasks
+  std::vector<std::vector<int>> xcol;  ///< [task][worker] column of x_iw, -1 if none
+  std::vector<int> scol;               ///< [task] column of s_i, -1 if not pending
+  int ccol = -1;                       ///< column of c
   struct Pair {
-    int i, j, col;                         ///< y_ij = 1: i before j
+    int i, j, col;  ///< y_ij = 1: i before j
   };
   std::vector<Pair> pairs;
-  std::vector<std::vector<char>> reach;    ///< TaskModel::transitive_predecessors()
-  double horizon = 0.0;                    ///< upper bound on c (and every end), s
-  OsiClpSolverInterface solver;            ///< the loaded MILP, integers marked, columns named
+  std::vector<std::vector<char>> reach;  ///< TaskModel::transitive_predecessors()
+  double horizon = 0.0;                  ///< upper bound on c (and every end), s
+  OsiClpSolverInterface solver;          ///< the loaded MILP, integers marked, columns named
   MilpStats stats;
 };
 

@@ -8,12 +8,13 @@
 #include <numeric>
 #include <random>
 
+#include "tandem/scheduling/replan.hpp"
 #include "tandem/scheduling/schedule.hpp"
 
 namespace tandem::scheduling::testing {
 
-/// n tasks, workers {human, robot, (human2)}, random capabilities, durations in [1, 10] s,
-/// factors in [0, 1], weights in [0, 3] s, a random DAG (edge probability `edge_p`) over a
+/// n tasks, workers {human, robot, (human2), (robot3)}, random capabilities, durations in [1, 10]
+/// s, factors in [0, 1], weights in [0, 3] s, a random DAG (edge probability `edge_p`) over a
 /// shuffled index order.
 inline TaskModel random_model(std::mt19937& rng, int n, int workers, double edge_p = 0.3) {
   std::uniform_real_distribution<double> dur(1.0, 10.0), fac(0.0, 1.0), wt(0.0, 3.0), coin(0, 1);
@@ -22,9 +23,11 @@ inline TaskModel random_model(std::mt19937& rng, int n, int workers, double edge
   m.workers.push_back({"human", WorkerKind::human});
   m.workers.push_back({"robot", WorkerKind::robot});
   for (int w = 2; w < workers; ++w) {
-    std::string name = "human";  // (string + literal trips a GCC 12 -Wrestrict false positive)
+    // The 4th worker is a second robot. (string + literal trips a GCC 12 -Wrestrict false
+    // positive, hence +=.)
+    std::string name = w == 3 ? "robot" : "human";
     name += std::to_string(w);
-    m.workers.push_back({name, WorkerKind::human});
+    m.workers.push_back({name, w == 3 ? WorkerKind::robot : WorkerKind::human});
   }
   m.weights = {wt(rng), wt(rng), wt(rng), wt(rng)};
   std::vector<int> perm(static_cast<std::size_t>(n));
@@ -55,6 +58,69 @@ inline TaskModel random_model(std::mt19937& rng, int n, int workers, double edge
           coin(rng) < edge_p)
         m.tasks[static_cast<std::size_t>(b)].predecessors.push_back(a);
   return m;
+}
+
+/// Seeded disruption of `plan`: at now = U(0.15, 0.45) x its makespan, the running tasks overrun
+/// by U(0, 60) % of their duration, and with probability 0.5 one pending task planned on a
+/// robot may no longer be done by it (it failed there) when someone else can do it.
+inline PlanContext disrupt(std::mt19937& rng, const TaskModel& m, const Schedule& plan) {
+  std::uniform_real_distribution<double> when(0.15, 0.45), over(0.0, 0.6), coin(0.0, 1.0);
+  const double now = when(rng) * plan.makespan;
+  std::vector<double> end = plan.end_of;
+  for (int i = 0; i < m.task_count(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (plan.worker_of[k] >= 0 && plan.start_of[k] < now && plan.end_of[k] > now)
+      end[k] += over(rng) * (plan.end_of[k] - plan.start_of[k]);
+  }
+  PlanContext ctx = context_at(m, plan, now, end);
+  if (coin(rng) < 0.5) {
+    const int nw = m.worker_count();
+    for (int i = 0; i < m.task_count(); ++i) {
+      const int w = plan.worker_of[static_cast<std::size_t>(i)];
+      if (!ctx.is_pending(i) || w < 0 ||
+          m.workers[static_cast<std::size_t>(w)].kind != WorkerKind::robot)
+        continue;
+      int others = 0;
+      for (int v = 0; v < nw; ++v) others += v != w && m.can_do(i, v) ? 1 : 0;
+      if (others == 0) continue;
+      ctx.forbidden.assign(static_cast<std::size_t>(m.task_count() * nw), 0);
+      ctx.forbidden[static_cast<std::size_t>(i * nw + w)] = 1;
+      break;
+    }
+  }
+  return ctx;
+}
+
+/// The re-plan of the shipped models (tests and BM_Replan), no randomness: at `frac` of the
+/// plan's makespan the running human tasks take 50 % longer, and the earliest pending task
+/// planned on a robot that someone else can do has failed there (forbidden on that robot).
+inline PlanContext overrun_and_robot_failure(const TaskModel& m, const Schedule& plan,
+                                             double frac) {
+  const double now = frac * plan.makespan;
+  const int n = m.task_count(), nw = m.worker_count();
+  auto kind = [&](int w) { return m.workers[static_cast<std::size_t>(w)].kind; };
+  std::vector<double> end = plan.end_of;
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (plan.start_of[k] < now && plan.end_of[k] > now &&
+        kind(plan.worker_of[k]) == WorkerKind::human)
+      end[k] += 0.5 * (plan.end_of[k] - plan.start_of[k]);
+  }
+  PlanContext ctx = context_at(m, plan, now, end);
+  ctx.forbidden.assign(static_cast<std::size_t>(n * nw), 0);
+  int first = -1;
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    if (!ctx.is_pending(i) || kind(plan.worker_of[k]) != WorkerKind::robot) continue;
+    bool other = false;
+    for (int w = 0; w < nw; ++w) other = other || (w != plan.worker_of[k] && m.can_do(i, w));
+    if (other && (first < 0 || plan.start_of[k] < plan.start_of[static_cast<std::size_t>(first)]))
+      first = i;
+  }
+  if (first >= 0)
+    ctx.forbidden[static_cast<std::size_t>(first * nw +
+                                           plan.worker_of[static_cast<std::size_t>(first)])] = 1;
+  return ctx;
 }
 
 /// Exact optimum of c + sum p_iw x_iw by enumeration: every allowed assignment, and for each
