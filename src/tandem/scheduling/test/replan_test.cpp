@@ -1,6 +1,7 @@
 // Budgeted layer-1 re-planning (issue 18) against the proven optimum of solve_schedule().
 #include "tandem/scheduling/replan.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -84,6 +85,40 @@ TEST(Replan, WithinTwoPercentOfTheOptimumOnFiftyRandomInstances) {
   EXPECT_GE(within, 45);
   // CBC checks its clock between nodes only; a limit it ignored would show as seconds.
   EXPECT_LT(max_seconds, 1.5 * p.budget);
+}
+
+// The measurement behind ReplanParams' CBC settings (docs/scheduling.md), not a check: run with
+// --gtest_also_run_disabled_tests --gtest_filter='Replan.DISABLED_SettingsTable'.
+TEST(Replan, DISABLED_SettingsTable) {
+  std::mt19937 rng(18);
+  std::vector<Case> cases;
+  std::vector<double> opt;
+  for (int k = 0; k < 50; ++k) {
+    cases.push_back(make_case(rng, k));
+    opt.push_back(solve_schedule(cases.back().model, cases.back().ctx).objective);
+  }
+  for (bool cuts : {true, false})
+    for (bool heuristics : {true, false}) {
+      ReplanParams p;
+      p.cuts = cuts;
+      p.heuristics = heuristics;
+      int within = 0, proven = 0;
+      double max_gap = 0.0;
+      std::vector<double> t;
+      for (std::size_t k = 0; k < cases.size(); ++k) {
+        const ReplanResult r = replan_schedule(cases[k].model, cases[k].ctx, cases[k].plan, p);
+        const double gap = (r.objective - opt[k]) / opt[k];
+        within += gap <= 0.02 ? 1 : 0;
+        proven += r.proven_optimal ? 1 : 0;
+        max_gap = std::max(max_gap, gap);
+        t.push_back(r.seconds);
+      }
+      std::sort(t.begin(), t.end());
+      std::printf(
+          "cuts %d heuristics %d: within 2 %% %d/50, max gap %.2f %%, proven %d, "
+          "time p50 %.3f s max %.3f s\n",
+          cuts, heuristics, within, 100.0 * max_gap, proven, t[t.size() / 2], t.back());
+    }
 }
 
 TEST(Replan, NeverWorseThanItsIncumbentWhateverTheBudget) {
