@@ -28,6 +28,63 @@ bool valid(const TaskModel& m, const Schedule& s, const PlanContext& ctx) {
   return s.feasible() && schedule_violations(m, s, ctx).empty();
 }
 
+/// Pending tasks of `s` by start time, a predecessor first on equal starts.
+std::vector<int> order_of(const TaskModel& m, const Schedule& s, const PlanContext& ctx,
+                          const std::vector<std::vector<char>>& reach) {
+  std::vector<int> order;
+  for (int i = 0; i < m.task_count(); ++i)
+    if (ctx.is_pending(i)) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    if (s.start_of[u(a)] != s.start_of[u(b)]) return s.start_of[u(a)] < s.start_of[u(b)];
+    return reach[u(b)][u(a)] != 0;
+  });
+  return order;
+}
+
+/// First-improvement local search on (assignment, order) of a valid schedule: move one task
+/// to another allowed worker, or to another place in the order that keeps its predecessors
+/// before and its successors after it; each candidate is rebuilt left-shifted. Stops at a
+/// local optimum or at `deadline`.
+Schedule local_search(const TaskModel& m, const PlanContext& ctx, Schedule s,
+                      Clock::time_point deadline) {
+  const auto reach = m.transitive_predecessors();
+  const int nw = m.worker_count();
+  auto better = [&](const Schedule& c) {
+    return c.status == Status::ok && c.objective < s.objective - 1e-9;
+  };
+  for (bool improved = true; improved && Clock::now() < deadline;) {
+    improved = false;
+    std::vector<int> order = order_of(m, s, ctx, reach);
+    std::vector<int> assign = s.worker_of;
+    const auto len = order.size();
+    for (std::size_t a = 0; a < len && !improved && Clock::now() < deadline; ++a) {
+      const int i = order[a];
+      for (int w = 0; w < nw && !improved; ++w) {
+        if (w == assign[u(i)] || !ctx.allowed(m, i, w)) continue;
+        std::vector<int> as = assign;
+        as[u(i)] = w;
+        Schedule c = build_schedule(m, order, as, ctx);
+        if (better(c)) s = std::move(c), improved = true;
+      }
+      for (std::size_t b = 0; b < len && !improved; ++b) {
+        if (b == a) continue;
+        // Moving i from a to b passes the tasks between them: none may be ordered with i.
+        bool ok = true;
+        for (std::size_t k = std::min(a, b); k <= std::max(a, b) && ok; ++k)
+          ok = k == a || (!reach[u(i)][u(order[k])] && !reach[u(order[k])][u(i)]);
+        if (!ok && b > a) break;  // a longer move passes the same task
+        if (!ok) continue;
+        std::vector<int> o = order;
+        o.erase(o.begin() + static_cast<std::ptrdiff_t>(a));
+        o.insert(o.begin() + static_cast<std::ptrdiff_t>(b), i);
+        Schedule c = build_schedule(m, o, assign, ctx);
+        if (better(c)) s = std::move(c), improved = true;
+      }
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 Schedule adjust_plan(const TaskModel& m, const Schedule& plan, const PlanContext& ctx) {
@@ -161,6 +218,12 @@ ReplanResult replan_schedule(const TaskModel& m, const PlanContext& ctx,
     return r;
   }
   r.incumbent_objective = incumbent.feasible() ? incumbent.objective : start.objective;
+  if (p.local_search) {
+    const auto until = t0 + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double>(p.local_search_share * p.budget));
+    Schedule ls = local_search(m, ctx, start, until);
+    if (valid(m, ls, ctx) && ls.objective < start.objective) start = std::move(ls);
+  }
   r.start_objective = start.objective;
   const double bound0 = plan_lower_bound(m, ctx);
   bool any_pending = false;

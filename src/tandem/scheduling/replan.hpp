@@ -23,6 +23,10 @@ struct ReplanParams {
   /// CBC's primal heuristics (feasibility pump, RINS, diving...). Off: more nodes per second,
   /// and the MIP start already gives the incumbent.
   bool heuristics = false;
+  /// Improve the start by local search (move a task to another worker or place in the order)
+  /// before CBC, for at most `local_search_share` of the budget.
+  bool local_search = true;
+  double local_search_share = 0.25;
   /// Node limit of branch and bound (the budget is usually the tighter limit).
   int max_nodes = 1000000;
   /// Absolute optimality gap accepted as "proven optimal", s-equivalent.
@@ -38,6 +42,8 @@ struct ReplanParams {
     v("budget", budget, Range::positive(), "s");
     v("cuts", cuts);
     v("heuristics", heuristics);
+    v("local_search", local_search);
+    v("local_search_share", local_search_share, Range::closed(0.0, 1.0));
     v("max_nodes", max_nodes, Range::closed(1, 1e9));
     v("absolute_gap", absolute_gap, Range::non_negative(), "s");
     v("reserve", reserve, Range::non_negative(), "s");
@@ -50,7 +56,7 @@ struct ReplanResult {
   /// node limit stopped CBC, infeasible when no plan exists (a task nobody may do).
   Schedule schedule;
   double incumbent_objective = 0.0;  ///< the plan in force adjusted to the context
-  double start_objective = 0.0;      ///< what CBC started from: best of that and two greedy plans
+  double start_objective = 0.0;      ///< CBC's start: best of that and two greedy plans, improved
   double objective = 0.0;            ///< of `schedule`, <= start_objective <= incumbent_objective
   double best_bound = 0.0;           ///< proven lower bound on the optimum (CBC's or combinatorial)
   double relative_gap = 0.0;         ///< (objective − best_bound) / objective

@@ -18,11 +18,14 @@ using testing::random_model;
 constexpr double kReplanTol = 1e-5;  // s-equivalent; CBC's tolerances are far below this
 
 // The budget is wall time: under the sanitizers the same work takes several times longer, so
-// the quality claims are made for as much work as a Release build does in 0.1 s.
+// the quality claims are made for as much work as a Release build does in 0.1 s, and on fewer
+// instances there (the 50 took 52 s under ASan + UBSan).
 #if defined(__SANITIZE_ADDRESS__)
 constexpr double kSlowdown = 5.0;
+constexpr int kInstances = 20, kLargeInstances = 3;
 #else
 constexpr double kSlowdown = 1.0;
+constexpr int kInstances = 50, kLargeInstances = 8;
 #endif
 
 struct Case {
@@ -51,7 +54,7 @@ TEST(Replan, WithinTwoPercentOfTheOptimumOnFiftyRandomInstances) {
   p.budget = 0.1 * kSlowdown;
   int within = 0, proven = 0;
   double max_gap = 0.0, max_seconds = 0.0;
-  for (int k = 0; k < 50; ++k) {
+  for (int k = 0; k < kInstances; ++k) {
     const Case c = make_case(rng, k);
     const Schedule opt = solve_schedule(c.model, c.ctx);
     ASSERT_TRUE(opt.proven_optimal) << "instance " << k;
@@ -79,10 +82,10 @@ TEST(Replan, WithinTwoPercentOfTheOptimumOnFiftyRandomInstances) {
     max_seconds = std::max(max_seconds, r.seconds);
   }
   std::printf(
-      "within 2 %% of the optimum: %d of 50, max gap %.3f %%, proven optimal %d, "
+      "within 2 %% of the optimum: %d of %d, max gap %.3f %%, proven optimal %d, "
       "longest re-plan %.3f s (budget %.3f s)\n",
-      within, 100.0 * max_gap, proven, max_seconds, p.budget);
-  EXPECT_GE(within, 45);
+      within, kInstances, 100.0 * max_gap, proven, max_seconds, p.budget);
+  EXPECT_GE(within, (9 * kInstances + 9) / 10);  // >= 90 %
   // CBC checks its clock between nodes only; a limit it ignored would show as seconds.
   EXPECT_LT(max_seconds, 1.5 * p.budget);
 }
@@ -97,33 +100,39 @@ TEST(Replan, DISABLED_SettingsTable) {
     cases.push_back(make_case(rng, k));
     opt.push_back(solve_schedule(cases.back().model, cases.back().ctx).objective);
   }
-  for (bool cuts : {true, false})
-    for (bool heuristics : {true, false}) {
-      ReplanParams p;
-      p.cuts = cuts;
-      p.heuristics = heuristics;
-      int within = 0, proven = 0;
-      double max_gap = 0.0;
-      std::vector<double> t;
-      for (std::size_t k = 0; k < cases.size(); ++k) {
-        const ReplanResult r = replan_schedule(cases[k].model, cases[k].ctx, cases[k].plan, p);
-        const double gap = (r.objective - opt[k]) / opt[k];
-        within += gap <= 0.02 ? 1 : 0;
-        proven += r.proven_optimal ? 1 : 0;
-        max_gap = std::max(max_gap, gap);
-        t.push_back(r.seconds);
-      }
-      std::sort(t.begin(), t.end());
-      std::printf(
-          "cuts %d heuristics %d: within 2 %% %d/50, max gap %.2f %%, proven %d, "
-          "time p50 %.3f s max %.3f s\n",
-          cuts, heuristics, within, 100.0 * max_gap, proven, t[t.size() / 2], t.back());
+  struct Setting {
+    bool cuts, heuristics, local_search;
+  };
+  for (const Setting& g :
+       {Setting{true, true, false}, Setting{true, false, false}, Setting{false, true, false},
+        Setting{false, false, false}, Setting{false, true, true}, Setting{false, false, true}}) {
+    ReplanParams p;
+    p.cuts = g.cuts;
+    p.heuristics = g.heuristics;
+    p.local_search = g.local_search;
+    int within = 0, proven = 0;
+    double max_gap = 0.0;
+    std::vector<double> t;
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      const ReplanResult r = replan_schedule(cases[k].model, cases[k].ctx, cases[k].plan, p);
+      const double gap = (r.objective - opt[k]) / opt[k];
+      within += gap <= 0.02 ? 1 : 0;
+      proven += r.proven_optimal ? 1 : 0;
+      max_gap = std::max(max_gap, gap);
+      t.push_back(r.seconds);
     }
+    std::sort(t.begin(), t.end());
+    std::printf(
+        "cuts %d heuristics %d local search %d: within 2 %% %d/50, max gap %.2f %%, "
+        "proven %d, time p50 %.3f s max %.3f s\n",
+        g.cuts, g.heuristics, g.local_search, within, 100.0 * max_gap, proven, t[t.size() / 2],
+        t.back());
+  }
 }
 
 TEST(Replan, NeverWorseThanItsIncumbentWhateverTheBudget) {
   std::mt19937 rng(7);
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < kLargeInstances; ++k) {
     const Case c = make_case(rng, 3 * k + 2);  // the larger instances
     // The optimum of the disrupted context as the plan in force: nothing can beat it, and a
     // plan that came back worse would show here.
