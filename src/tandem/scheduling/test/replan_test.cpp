@@ -19,10 +19,10 @@ constexpr double kReplanTol = 1e-5;  // s-equivalent; CBC's tolerances are far b
 
 // The budget is wall time: under the sanitizers the same work takes several times longer, so
 // the quality claims are made for as much work as a Release build does in 0.1 s, and on fewer
-// instances there (the 50 took 52 s under ASan + UBSan).
+// instances there (50 took 52 s under ASan + UBSan, 20 took 50 s on a loaded machine).
 #if defined(__SANITIZE_ADDRESS__)
 constexpr double kSlowdown = 5.0;
-constexpr int kInstances = 20, kLargeInstances = 3;
+constexpr int kInstances = 10, kLargeInstances = 2;
 #else
 constexpr double kSlowdown = 1.0;
 constexpr int kInstances = 50, kLargeInstances = 8;
