@@ -187,7 +187,7 @@ TEST(Replan, OneMillisecondBudgetReturnsTheIncumbentWithItsGap) {
   EXPECT_LE(r.best_bound, opt.objective + kReplanTol);
   EXPECT_GT(r.relative_gap, 0.0);
   EXPECT_NEAR(r.relative_gap, (r.objective - r.best_bound) / r.objective, 1e-12);
-  (void)wall;  // printed; solver_ran above is the check that nothing but the start was done
+  // The wall time is printed only: solver_ran above checks that nothing but the start was done.
 }
 
 TEST(Replan, AdjustedPlanKeepsAssignmentAndOrderAndRepairsAForbiddenWorker) {
