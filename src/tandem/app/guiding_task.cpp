@@ -3,9 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
-#include <random>
 
 namespace tandem::app {
 
@@ -13,14 +13,14 @@ namespace {}  // namespace
 
 GuidingTask::GuidingTask(const GuidingTaskParams& p, const Vec3& tcp_start,
                          const Vec3& handle_start)
-    : p_(p), start_(tcp_start), handle_offset_(handle_start - tcp_start) {
+    : p_(p),
+      wander_(p.intent_wander, static_cast<std::uint32_t>(p.wander_seed)),
+      start_(tcp_start),
+      handle_offset_(handle_start - tcp_start) {
   validate_params(p_, "guiding task");
   if (p_.push_axis.norm() < 1e-9)
     throw ConfigError("guiding task", "push_axis", "[0, 0, 0]", "a non-zero direction");
   axis_ = p_.push_axis.normalized();
-  std::mt19937 rng(static_cast<std::uint32_t>(p_.wander_seed));
-  std::uniform_real_distribution<double> u(0.0, 2.0 * std::numbers::pi);
-  for (double& ph : phase_) ph = u(rng);
   // The arc is centred on the point of the sphere facing the start position and sweeps
   // sideways (horizontally), a path the TCP can follow without turning the tool.
   Vec3 toward_start = -p_.sphere_offset;
@@ -80,17 +80,6 @@ Vec3 GuidingTask::tcp_target(double tau) const noexcept {
   const double u = tp < p_.path_time ? minimum_jerk_shape(tp / p_.path_time)
                                      : 1.0 - minimum_jerk_shape((tp - p_.path_time) / p_.path_time);
   return arc_point(u, r);
-}
-
-Vec3 GuidingTask::wander(double tau) const noexcept {
-  if (p_.intent_wander <= 0.0 || tau <= p_.start_time) return Vec3::Zero();
-  const double t = tau - p_.start_time, w = 2.0 * std::numbers::pi;
-  const double fade = std::min(1.0, t);  // starts from the hand at rest
-  Vec3 d;
-  for (int j = 0; j < 3; ++j)
-    d[j] = std::sin(w * (0.2 + 0.15 * j) * t + phase_[j]) +
-           0.5 * std::sin(w * (0.7 + 0.2 * j) * t + phase_[3 + j]);
-  return fade * p_.intent_wander / 1.5 * d;
 }
 
 Vec3 GuidingTask::rate(double tau) const noexcept {

@@ -19,6 +19,7 @@
 
 #include <string>
 
+#include "tandem/app/intent_wander.hpp"
 #include "tandem/core/config.hpp"
 #include "tandem/core/types.hpp"
 
@@ -28,8 +29,8 @@ struct GuidingTaskParams {
   std::string task = "push";  ///< push | brushing | laser_tracking
   double start_time = 0.5;    ///< s: the hand starts moving (grasping from 0.2 s)
   double pacing_lag = 0.03;   ///< m: lag at which the person slows to half pace
-  /// m: the person's own imprecision, a slow wander of the intent (0.2-1.1 Hz, random phases
-  /// from `wander_seed`) of this amplitude on each axis: a person does not trace a path exactly.
+  /// m: the person's own imprecision, a slow wander of the intent (intent_wander.hpp: 0.2-1.1 Hz,
+  /// random phases from `wander_seed`) of this amplitude on each axis, from start_time on.
   double intent_wander = 0.0;
   int wander_seed = 1;
   // push
@@ -79,7 +80,9 @@ class GuidingTask {
   /// push axis → ConfigError).
   GuidingTask(const GuidingTaskParams& p, const Vec3& tcp_start, const Vec3& handle_start);
   /// Hand intent (world, m) and its rate d/dτ (m per task second) at task time τ ≥ 0.
-  Vec3 position(double tau) const noexcept { return tcp_target(tau) + handle_offset_ + wander(tau); }
+  Vec3 position(double tau) const noexcept {
+    return tcp_target(tau) + handle_offset_ + wander_.at(tau - p_.start_time);
+  }
   Vec3 rate(double tau) const noexcept;
   /// Where the task wants the TCP at task time τ (world, m).
   Vec3 tcp_target(double tau) const noexcept;
@@ -98,10 +101,9 @@ class GuidingTask {
 
  private:
   Vec3 arc_point(double u, double radius) const noexcept;  // u in [0, 1] along the arc
-  Vec3 wander(double tau) const noexcept;
-  double phase_[6] = {0, 0, 0, 0, 0, 0};
 
   GuidingTaskParams p_;
+  IntentWander wander_;
   Vec3 start_;          // TCP at t = 0
   Vec3 handle_offset_;  // handle - TCP
   Vec3 axis_;
