@@ -10,6 +10,7 @@
 #include "tandem/app/painting_path.hpp"
 #include "tandem/app/run_output.hpp"
 #include "tandem/app/sim_run.hpp"
+#include "tandem/app/timed_error_budget.hpp"
 #include "tandem/app/walkthrough_painter.hpp"
 #include "tandem/app/walkthrough_playback_error.hpp"
 #include "tandem/app/walkthrough_stage.hpp"
@@ -121,31 +122,6 @@ class WalkthroughTruth : public runtime::Stage {
   long k_ = 0;
 };
 
-/// What the drive lets the timed playback error be (derivation in docs/walkthrough.md).
-struct TimedErrorBudget {
-  double delay = 0;          ///< s, set-point to motion
-  double lag_tolerance = 0;  ///< s, allowed difference of the fitted lag from `delay`
-  double limit = 0;          ///< m, RMS
-};
-
-/// The TCP at time t is where the set-point commanded at t - d puts it, so at the taught time of
-/// t it is behind by about |v| d along the path: RMS timed error = v_rms d. The drive
-/// (sim/position_servo.hpp) uses a set-point delay_cycles command periods after it arrives and
-/// holds it for one period (on average half a period late; interpolating adds a whole period):
-/// d = (delay_cycles + 1/2 [+ 1]) T_c. Its PID with velocity feed-forward has three integrators
-/// in the loop, so it follows a constant acceleration without error; what is left grows with the
-/// jerk, |q'''| / w^3 (w = 2 pi 15 Hz: 1.2e-6 s^3, about 0.07 mm at the 54 m/s^3 peak jerk of a
-/// 1.2 m, 1.1 s minimum-jerk stroke). The lag fitted to the run may differ from d by one command
-/// period (the hold's phase and the order of control and physics steps within a period), and
-/// the limit gives that period too: limit = v_rms (d + T_c) + 0.1 mm.
-TimedErrorBudget timed_error_budget(const sim::ServoParams& sp, double speed_rms) {
-  TimedErrorBudget b;
-  b.delay = (sp.delay_cycles + 0.5 + (sp.interpolate ? 1.0 : 0.0)) * sp.command_period;
-  b.lag_tolerance = sp.command_period;
-  b.limit = speed_rms * (b.delay + sp.command_period) + 1e-4;
-  return b;
-}
-
 }  // namespace
 
 RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
@@ -176,7 +152,7 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
   std::vector<Vec3> taught_xyz;
   for (const auto& p : program.taught().samples()) taught_xyz.push_back(p.pose.position);
   // The timed error is mostly the drive's delay: the TCP at t is where the set-point of
-  // t - d put it. Derivation of d and of the limit: timed_error_budget() above.
+  // t - d put it. Derivation of d and of the limit: timed_error_budget.hpp (docs/walkthrough.md).
   const TimedErrorBudget budget = timed_error_budget(s.cell.servo, truth.played_speed_.rms());
   const PlaybackErrors pe = playback_errors(program.taught(), program.playback(), truth.played_, truth.played_time_,
                                             truth.played_tp_, 4.0 * budget.delay);

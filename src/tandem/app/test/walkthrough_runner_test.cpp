@@ -25,7 +25,7 @@ TEST(WalkthroughScenario, TeachPlayBackAndCompensateAtPaintingSpeed) {
   EXPECT_LT(r.metric("teach_intent_following_rms_mm"), 30.0);
   // Playback reproduces the taught path (geometric distance, what a painter sees on the panel):
   // the drive's error that is not its delay grows with the jerk, |q'''| / w^3 = 0.07 mm at the
-  // strokes' peak jerk (walkthrough_runner.cpp, timed_error_budget); measured 0.030 mm RMS.
+  // strokes' peak jerk (timed_error_budget.hpp); measured 0.030 mm RMS.
   // (The scenario's own check, 1 mm, is the painting tolerance.)
   EXPECT_LT(r.metric("playback_path_error_rms_mm"), 0.1);
   // In time, the TCP lags the taught timing by the drive delay: 2.5 ms predicted from the
