@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <Eigen/LU>
 
 #include "tandem/core/so3.hpp"
 
@@ -143,6 +144,35 @@ MatX join_path(const MatX& y_rtn, const VecX& release_prev, const VecX& release,
     throw ConfigError("join_path", "epsilon", fmt::format("{}", p.epsilon),
                       "a value for which the KKT system can be factorised");
   return y_opt;
+}
+
+MatX dense_join_kkt(const MatX& y_rtn, const VecX& release_prev, const VecX& release,
+                    double epsilon, MatX* lambda) {
+  const auto n = y_rtn.rows(), d = y_rtn.cols();
+  if (n < 3 || release_prev.size() != d || release.size() != d)
+    throw ConfigError("dense_join_kkt", "y_rtn/release",
+                      fmt::format("{} x {}, {}/{} entries", n, d, release_prev.size(),
+                                  release.size()),
+                      "at least 3 samples and the release samples with the DOFs of y_rtn");
+  MatX D = MatX::Zero(n - 2, n);  // second difference
+  for (Eigen::Index i = 0; i + 2 < n; ++i) {
+    D(i, i) = 1.0;
+    D(i, i + 1) = -2.0;
+    D(i, i + 2) = 1.0;
+  }
+  MatX K = MatX::Zero(n + 2, n + 2);
+  K.topLeftCorner(n, n) = 2.0 * (MatX::Identity(n, n) + epsilon * D.transpose() * D);
+  K(n, 0) = 1.0;      // y[0] = y_cr[N]
+  K(n + 1, 0) = 1.0;  // y[0] − y[1] = y_cr[N−1] − y_cr[N]
+  K(n + 1, 1) = -1.0;
+  K.topRightCorner(n, 2) = K.bottomLeftCorner(2, n).transpose();
+  MatX rhs(n + 2, d);
+  rhs.topRows(n) = 2.0 * y_rtn;
+  rhs.row(n) = release.transpose();
+  rhs.row(n + 1) = (release_prev - release).transpose();
+  const MatX sol = K.fullPivLu().solve(rhs);
+  if (lambda) *lambda = sol.bottomRows(2);
+  return sol.topRows(n);
 }
 
 std::vector<Pose> join_pose_path(const std::vector<Pose>& y_rtn, const Pose& release_prev,

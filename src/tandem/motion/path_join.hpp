@@ -16,7 +16,7 @@
 /// is solved exactly: the constraints fix y[1] and y[2]; the remaining rows are the SPD
 /// pentadiagonal system (I + ε DᵀD)_ff y_f = y_rtn_f − (I + ε DᵀD)_fc y_c, solved by a banded
 /// Cholesky factorisation in O(N) (bandwidth 2), and λ follows from the first two rows. The
-/// tests compare with a dense solve of the full KKT matrix.
+/// tests compare with a dense solve of the full KKT matrix (dense_join_kkt).
 ///
 /// ε acts per sample: the join shortens (in samples) as ε falls; the error to y_rtn decays by
 /// about 0.6 per sample for ε = 2. The thesis uses ε = 2 with its recording period of 0.3 s
@@ -78,6 +78,15 @@ class PathJoiner {
 /// Throws ConfigError for bad sizes or non-finite input.
 MatX join_path(const MatX& y_rtn, const VecX& release_prev, const VecX& release,
                const PathJoinParams& p = {});
+
+/// Eq. (4.30) the slow, direct way, as the reference that PathJoiner is checked against (its
+/// tests, the coaching runner's check): the full dense KKT system above, [2H Aᵀ; A 0][y; λ] =
+/// [2 y_rtn; b] with H = I + ε DᵀD, built as it stands and solved by LU with full pivoting,
+/// O(N³) (PathJoiner eliminates the constraints and factorises the band instead). y_rtn N × d
+/// (N ≥ 3), the release samples d entries; returns y_opt (N × d) and, if `lambda` is given, the
+/// multipliers (2 × d). Allocates; throws ConfigError for bad sizes.
+MatX dense_join_kkt(const MatX& y_rtn, const VecX& release_prev, const VecX& release,
+                    double epsilon, MatX* lambda = nullptr);
 
 /// Eq. (4.30) for poses (y ∈ R⁶ as in the thesis): positions per axis; orientations as
 /// rotation vectors log(q q̄_release) in the chart centred at the release orientation (valid

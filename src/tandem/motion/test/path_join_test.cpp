@@ -6,7 +6,6 @@
 #include <random>
 
 #include <gtest/gtest.h>
-#include <Eigen/LU>
 
 #include "tandem/core/config.hpp"
 #include "tandem/core/malloc_guard.hpp"
@@ -14,29 +13,6 @@
 
 namespace tandem::motion {
 namespace {
-
-// Dense KKT solve of eq. 4.30 for one DOF: [2H Aᵀ; A 0][y; λ] = [2r; b], H = I + ε DᵀD.
-VecX dense_kkt(const VecX& r, double prev, double last, double eps, Eigen::Vector2d& lambda) {
-  const int n = static_cast<int>(r.size());
-  MatX D = MatX::Zero(n - 2, n);
-  for (int i = 0; i < n - 2; ++i) {
-    D(i, i) = 1.0;
-    D(i, i + 1) = -2.0;
-    D(i, i + 2) = 1.0;
-  }
-  const MatX H = MatX::Identity(n, n) + eps * D.transpose() * D;
-  MatX K = MatX::Zero(n + 2, n + 2);
-  K.topLeftCorner(n, n) = 2.0 * H;
-  K(n, 0) = 1.0;      // y[0] = y_cr[N]
-  K(n + 1, 0) = 1.0;  // y[0] − y[1] = y_cr[N−1] − y_cr[N]
-  K(n + 1, 1) = -1.0;
-  K.topRightCorner(n, 2) = K.bottomLeftCorner(2, n).transpose();
-  VecX rhs(n + 2);
-  rhs << 2.0 * r, last, prev - last;
-  const VecX sol = K.fullPivLu().solve(rhs);
-  lambda = sol.tail<2>();
-  return sol.head(n);
-}
 
 // A retained path: a smooth curve in 3-D, N samples.
 MatX retained(int n) {
@@ -48,6 +24,28 @@ MatX retained(int n) {
     y(i, 2) = 0.3 + 0.05 * std::cos(M_PI * s);
   }
   return y;
+}
+
+// The reference solve itself, on a case with a known optimum: a straight retained path released
+// on it with its own step. Then y = y_rtn has Δ²y = 0 and meets both constraints, so it is the
+// minimum (cost 0) and both multipliers are zero; a wrong sign or row in the KKT matrix moves it.
+TEST(PathJoin, DenseKktSolveKeepsAStraightPathReleasedOnIt) {
+  const int n = 30;
+  MatX r(n, 2);
+  for (int i = 0; i < n; ++i) r.row(i) << 0.1 + 0.01 * i, -0.2 + 0.003 * i;
+  const VecX last = r.row(0).transpose();
+  const VecX prev = (2.0 * r.row(0) - r.row(1)).transpose();  // one step before, on the line
+  MatX lambda;
+  const MatX y = dense_join_kkt(r, prev, last, equivalent_epsilon(2.0, 0.3, 0.01), &lambda);
+  EXPECT_LT((y - r).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(lambda.cwiseAbs().maxCoeff(), 1e-6);
+  // Released 1 cm off the line: the optimum starts there (first constraint), no longer y_rtn.
+  VecX off = last;
+  off[1] += 0.01;
+  const MatX y_off = dense_join_kkt(r, prev + (off - last), off, 2.0);
+  EXPECT_LT((y_off.row(0).transpose() - off).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_GT((y_off - r).cwiseAbs().maxCoeff(), 0.005);
+  EXPECT_THROW(dense_join_kkt(r.topRows(2), prev, last, 2.0), ConfigError);
 }
 
 TEST(PathJoin, MatchesADenseKktSolveOnSmallProblems) {
@@ -63,14 +61,15 @@ TEST(PathJoin, MatchesADenseKktSolveOnSmallProblems) {
       PathJoiner joiner(PathJoinParams{eps}, n, 2);
       MatX y(n, 2);
       ASSERT_EQ(joiner.solve(r, prev, last, y), Status::ok);
+      MatX lambda;
+      const MatX ref = dense_join_kkt(r, prev, last, eps, &lambda);
       for (int c = 0; c < 2; ++c) {
-        Eigen::Vector2d lambda;
-        const VecX ref = dense_kkt(r.col(c), prev[c], last[c], eps, lambda);
         // κ(I + εDᵀD) ≤ 1 + 16ε: 2.6e7 for the largest ε, so both solves agree to ~1e-9 there.
         const double tol = eps > 1e3 ? 5e-9 : 1e-10;
-        EXPECT_LT((y.col(c) - ref).cwiseAbs().maxCoeff(), tol) << "n " << n << " eps " << eps;
-        EXPECT_LT((joiner.multipliers().col(c) - lambda).cwiseAbs().maxCoeff(),
-                  1e-8 * (1.0 + lambda.cwiseAbs().maxCoeff()))
+        EXPECT_LT((y.col(c) - ref.col(c)).cwiseAbs().maxCoeff(), tol)
+            << "n " << n << " eps " << eps;
+        EXPECT_LT((joiner.multipliers().col(c) - lambda.col(c)).cwiseAbs().maxCoeff(),
+                  1e-8 * (1.0 + lambda.col(c).cwiseAbs().maxCoeff()))
             << "n " << n << " eps " << eps;
         EXPECT_LT(std::abs(y(0, c) - last[c]), 1e-12);
         EXPECT_LT(std::abs((prev[c] - last[c]) - (y(0, c) - y(1, c))), 1e-12);
