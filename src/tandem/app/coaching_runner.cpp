@@ -6,7 +6,6 @@
 #include <limits>
 
 #include <fmt/format.h>
-#include <Eigen/LU>
 
 #include "tandem/app/coaching_stage.hpp"
 #include "tandem/app/polyline_distance.hpp"
@@ -42,11 +41,10 @@ constexpr double kTankFloorRounding = 1e-12;
 constexpr double kBooksTolerance = 1e-9;      ///< J, see the checks
 constexpr double kDenseJoinTolerance = 1e-8;  ///< m, rad, see the checks
 
-/// Eq. 4.30 solved independently of motion::PathJoiner (which eliminates the constraints and
-/// factorises the banded reduced system): the full dense KKT system [2H Aᵀ; A 0][y; λ] =
-/// [2 y_rtn; b], H = I + ε DᵀD, by LU with partial pivoting, in the chart of join_pose_path
-/// (positions; log(q q_release⁻¹)). Returns the largest difference to `j.joined` over the
-/// samples and the 6 coordinates (m, rad).
+/// The joined path against eq. 4.30 solved independently of motion::PathJoiner (the dense KKT
+/// solve motion::dense_join_kkt, also the reference of path_join_test), in the chart of
+/// join_pose_path (positions; log(q q_release⁻¹)). Returns the largest difference to `j.joined`
+/// over the samples and the 6 coordinates (m, rad).
 double dense_join_deviation(const CoachingJoin& j, double eps) {
   const auto n = static_cast<Eigen::Index>(j.retained.size());
   const Quat qi = j.release.orientation.normalized().conjugate();
@@ -55,24 +53,11 @@ double dense_join_deviation(const CoachingJoin& j, double eps) {
     v << X.position, quat_log(X.orientation * qi);
     return v;
   };
-  MatX K = MatX::Zero(n + 2, n + 2);
-  for (Eigen::Index i = 0; i + 2 < n; ++i) {  // 2 ε DᵀD, D the second difference
-    const Eigen::Index c[3] = {i, i + 1, i + 2};
-    const double d[3] = {1.0, -2.0, 1.0};
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) K(c[a], c[b]) += 2.0 * eps * d[a] * d[b];
-  }
-  K.topLeftCorner(n, n).diagonal().array() += 2.0;
-  K(n, 0) = K(0, n) = 1.0;          // y[0] = y_cr[N]
-  K(n + 1, 0) = K(0, n + 1) = 1.0;  // y[0] − y[1] = y_cr[N−1] − y_cr[N]
-  K(n + 1, 1) = K(1, n + 1) = -1.0;
-  MatX rhs(n + 2, 6);
+  MatX retained(n, 6);
   for (Eigen::Index i = 0; i < n; ++i)
-    rhs.row(i) = 2.0 * coords(j.retained[static_cast<std::size_t>(i)]).transpose();
-  const Vec6 last = coords(j.release), prev = coords(j.release_prev);
-  rhs.row(n) = last.transpose();
-  rhs.row(n + 1) = (prev - last).transpose();
-  const MatX y = K.partialPivLu().solve(rhs);
+    retained.row(i) = coords(j.retained[static_cast<std::size_t>(i)]).transpose();
+  const MatX y =
+      motion::dense_join_kkt(retained, coords(j.release_prev), coords(j.release), eps);
   double dev = 0.0;
   for (Eigen::Index i = 0; i < n; ++i)
     dev = std::max(dev, (coords(j.joined[static_cast<std::size_t>(i)]).transpose() - y.row(i))
@@ -638,8 +623,8 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
   // The constraints of eq. 4.30 hold by construction (the solver assigns the first two samples);
   // the optimum itself is checked against the dense solve. Both solves are exact up to rounding
   // amplified by cond(I + eps D'D) <= 1 + 16 eps = 2.6e7 (eps = 2 at 0.3 s carried to 10 ms):
-  // 2.6e7 x 2.2e-16 x ~1 m = 6e-9 m, hence 1e-8 (measured 6e-11 to 1.2e-10 on the shipped
-  // scenarios).
+  // 2.6e7 x 2.2e-16 x ~1 m = 6e-9 m, hence 1e-8 (measured 2.2e-10 to 3.5e-10 on the shipped
+  // scenarios, seeds 1-5).
   if (dense_dev > kDenseJoinTolerance)
     failed.push_back(fmt::format(
         "joined path differs from the dense KKT solve of eq. 4.30 by {:.3g} (> {:g} m, rad)",

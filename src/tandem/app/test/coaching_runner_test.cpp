@@ -55,7 +55,7 @@ TEST(CoachingRunner, SingleCorrectionIsDetectedRejoinedAndKeptInPlace) {
   // tolerance), start at the release point, end on the retained path.
   ASSERT_EQ(run.joins.size(), 1u);
   const CoachingJoin& j = run.joins[0];
-  EXPECT_LE(j.dense_deviation, 1e-8);  // measured 1.1e-10
+  EXPECT_LE(j.dense_deviation, 1e-8);  // measured 3.5e-10
   EXPECT_GT(j.joined.size(), 100u);  // a real join, not a 3-sample tail
   EXPECT_LE((j.joined.front().position - j.release.position).norm(), 1e-9);
   const Vec3 step_opt = j.joined[0].position - j.joined[1].position;
