@@ -23,6 +23,9 @@ coaching:
     duration: 7.0
     lead_time: 0.3
     tail_time: 3.0
+  # m per axis: the operator's own wander while correcting (intent_wander.hpp, as the guiding
+  # population's 1-6 mm), its phases from cell.seed: each seed is another repetition by hand.
+  intent_wander: 0.003
   corrections:
     - {start: 1.9, end: 3.0, offset: [-0.07, 0.0, 0.0], rise_fraction: 0.3, release_fraction: 0.3}
     - {start: 4.9, end: 6.0, offset: [0.0, 0.0, 0.07], rise_fraction: 0.3, release_fraction: 0.3}

@@ -25,6 +25,9 @@ coaching:
     duration: 6.0
     lead_time: 0.3
     tail_time: 3.0
+  # m per axis: the operator's own wander while correcting (intent_wander.hpp, as the guiding
+  # population's 1-6 mm), its phases from cell.seed: each seed is another repetition by hand.
+  intent_wander: 0.003
   corrections:
     - {start: 2.4, end: 4.2, offset: [0.08, 0.0, 0.0], rise_fraction: 0.3, release_fraction: 0.1}
   obstacle:

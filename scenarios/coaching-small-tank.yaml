@@ -29,6 +29,9 @@ coaching:
     duration: 5.0
     lead_time: 0.3
     tail_time: 6.0   # s: time for the steps
+  # m per axis: the operator's own wander while correcting (intent_wander.hpp, as the guiding
+  # population's 1-6 mm), its phases from cell.seed: each seed is another repetition by hand.
+  intent_wander: 0.003
   corrections:
     - {start: 1.6, end: 3.1, offset: [0.0, 0.0, 0.08], rise_fraction: 0.3, release_fraction: 0.3}
   controller:

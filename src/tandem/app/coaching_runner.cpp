@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "tandem/app/coaching_stage.hpp"
+#include "tandem/app/intent_wander.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/run_output.hpp"
@@ -141,31 +142,43 @@ double clearance(const std::vector<Vec3>& path, const Vec3& o, double r) {
 /// The simulated operator as a stage: along the nominal path plus the correction offset while
 /// grasping; the hand hovers at the handle otherwise (so that a grasp starts where the handle
 /// is). Grasping, the person moves the hand on with the path from where the handle was at the
-/// grasp, plus the correction offset (so the intent is continuous at the grasp).
+/// grasp, plus the correction offset (so the intent is continuous at the grasp), plus their own
+/// wander from the grasp on (seeded from `seed`, cell.seed: each seed a different repetition).
 class CoachingOperator : public runtime::Stage {
  public:
-  CoachingOperator(const CoachingScenario& c, const NominalPath& nominal, const Vec3& p_tcp_handle,
-                   double period, const runtime::SimProbe& probe, runtime::SimPerson& person)
+  CoachingOperator(const CoachingScenario& c, int seed, const NominalPath& nominal,
+                   const Vec3& p_tcp_handle, double period, const runtime::SimProbe& probe,
+                   runtime::SimPerson& person)
       : c_(c),
         nominal_(nominal),
         p_tcp_handle_(p_tcp_handle),
         period_(period),
         probe_(probe),
-        person_(person) {}
+        person_(person),
+        active_(c.corrections.size()) {
+    // Correction k: seed 7919 cell.seed + k (mod 2^32), so corrections differ within a run too.
+    wander_.reserve(c.corrections.size());
+    for (std::size_t k = 0; k < c.corrections.size(); ++k)
+      wander_.emplace_back(c.intent_wander, static_cast<std::uint32_t>(seed) * 7919u +
+                                                static_cast<std::uint32_t>(k));
+  }
   const char* name() const noexcept override { return "coaching_operator"; }
   void update(runtime::Cycle& cy) noexcept override {
     const double t = cy.time;
     Vec3 intent = probe_.handle_position();
-    const CoachingCorrection* now = nullptr;
-    for (const auto& corr : c_.corrections)
-      if (t >= corr.start && t < corr.end) now = &corr;
+    std::size_t now = c_.corrections.size();  // none
+    for (std::size_t k = 0; k < c_.corrections.size(); ++k)
+      if (t >= c_.corrections[k].start && t < c_.corrections[k].end) now = k;
     if (now != active_) {
       active_ = now;
-      if (now) grasp_handle_ = probe_.handle_position() - nominal_.pose(t) * p_tcp_handle_;
+      if (now < c_.corrections.size())
+        grasp_handle_ = probe_.handle_position() - nominal_.pose(t) * p_tcp_handle_;
     }
-    if (now)
+    if (now < c_.corrections.size()) {
+      const CoachingCorrection& corr = c_.corrections[now];
       intent = nominal_.pose(t) * p_tcp_handle_ + grasp_handle_ +
-               now->offset * correction_profile(*now, t);
+               corr.offset * correction_profile(corr, t) + wander_[now].at(t - corr.start);
+    }
     const Vec3 v_intent = have_intent_ ? Vec3((intent - intent_) / period_) : Vec3::Zero();
     intent_ = intent;
     have_intent_ = true;
@@ -180,8 +193,9 @@ class CoachingOperator : public runtime::Stage {
   double period_;
   const runtime::SimProbe& probe_;
   runtime::SimPerson& person_;
-  const CoachingCorrection* active_ = nullptr;  // the correction the hand is doing now
-  Vec3 grasp_handle_{Vec3::Zero()};             // handle minus nominal handle point at the grasp
+  std::vector<IntentWander> wander_;  // one per correction
+  std::size_t active_;                // the correction the hand is doing now (size(): none)
+  Vec3 grasp_handle_{Vec3::Zero()};   // handle minus nominal handle point at the grasp
   Vec3 intent_{Vec3::Zero()};
   bool have_intent_ = false;
 };
@@ -381,7 +395,7 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
   for (const auto& corr : c.corrections) hand.grasps.emplace_back(corr.start, corr.end);
   sim::Cell cell(robot, tool, s.cell, true, hand);
   runtime::SimRig rig(cell, period, worker_latency_periods);
-  CoachingOperator op(c, nominal, p_tcp_handle, period, rig.probe, rig.person);
+  CoachingOperator op(c, s.cell.seed, nominal, p_tcp_handle, period, rig.probe, rig.person);
   CoachingStage program(s, nominal, period, rig.lane);
   CoachingTruth truth(s, program, op, rig.probe, period);
   rig.add(stages_before).add(op).add(program).add(truth).add(stages_after);

@@ -102,6 +102,9 @@ struct CoachingObstacleParams {
 struct CoachingScenario {
   CoachingPathParams path;
   std::vector<CoachingCorrection> corrections;  ///< in time order, not overlapping
+  /// m per axis: the operator's own imprecision while correcting (intent_wander.hpp), its phases
+  /// from cell.seed and the correction's index: no two corrections, nor seeds, the same.
+  double intent_wander = 0.003;
   interaction::CoachingControllerParams controller;
   motion::PathJoinParams join;      ///< ε of eq. 4.30 at the thesis's 0.3 s recording period
   double join_period_ref = 0.3;     ///< s: the sample spacing ε refers to (thesis: 0.3 s)
@@ -123,6 +126,7 @@ struct CoachingScenario {
   template <class V>
   void visit(V& v) {
     v.section("path", path);
+    v("intent_wander", intent_wander, Range::closed(0.0, 0.05), "m");
     v.section("controller", controller);
     v.section("join", join);
     v("join_period_ref", join_period_ref, Range::closed(1e-3, 5.0), "s");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -91,6 +92,30 @@ TEST(CoachingRunner, MultipleCorrectionsInDifferentPlanes) {
   EXPECT_EQ(run.metric("rejoins"), 2);
   ASSERT_EQ(run.correction_samples.size(), 2u);
   EXPECT_EQ(run.joins.size(), 2u);
+}
+
+// The seed is another repetition: the cell's F/T noise and the operator's wander while
+// correcting (intent_wander) come from cell.seed, so the correction differs from seed to seed,
+// and the same seed gives the same run.
+TEST(CoachingRunner, TheSeedVariesTheCorrectionAndTheSameSeedRepeatsIt) {
+  Scenario s = load("coaching-single.yaml");
+  s.cell.seed = 4;
+  const CoachingRun a = simulate_coaching(s), again = simulate_coaching(s);
+  s.cell.seed = 5;
+  const CoachingRun b = simulate_coaching(s);
+  for (const auto& f : b.failed_checks) ADD_FAILURE() << f;
+  EXPECT_EQ(a.metric("correction_size_mm"), again.metric("correction_size_mm"));
+  EXPECT_EQ(a.metric("replan_fixed_deviation_mm"), again.metric("replan_fixed_deviation_mm"));
+  // Measured 83.01 and 82.06 mm, 0.135 and 0.116 mm (the wander is 3 mm per axis).
+  EXPECT_GT(std::abs(a.metric("correction_size_mm") - b.metric("correction_size_mm")), 0.1);
+  EXPECT_NE(a.metric("replan_fixed_deviation_mm"), b.metric("replan_fixed_deviation_mm"));
+  // Without the wander the seed still moves the F/T noise (0.05 N), which the hand's push lifts
+  // past the dead-band while correcting.
+  s.coaching.intent_wander = 0.0;
+  const CoachingRun c = simulate_coaching(s);
+  s.cell.seed = 4;
+  const CoachingRun d = simulate_coaching(s);
+  EXPECT_NE(c.metric("correction_size_mm"), d.metric("correction_size_mm"));
 }
 
 TEST(CoachingRunner, BadCorrectionsAreRejectedAtLoadTime) {
