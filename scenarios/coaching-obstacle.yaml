@@ -41,5 +41,21 @@ coaching:
       estimator: {snap_density: 1.0e8, angular_snap_density: 1.0e8, position_noise: 1.0e-6, orientation_noise: 1.0e-6}
       ft_latency: 0.00082
   join_tolerance: 0.002   # m: eq. 4.30 smooths the curved retained path by about 1-2 mm
-  replan: {shift: [0.1, 0.0, 0.0]}
-  max_tracking_error_mm: 3.0
+  # mm, the joined path's last sample to the retained path: there the retained path has been at
+  # rest for tail_time - 0.2 s and what is left of the join decays by about 0.6 per 0.3 s, so it
+  # ends far inside join_tolerance. Measured 0.0206-0.0216 mm over seeds 1-3 (the seed moves the
+  # release); the limit is 2x the largest, rounded up.
+  max_join_final_gap_mm: 0.045
+  replan:
+    shift: [0.1, 0.0, 0.0]   # m: start and goal 10 cm away from the robot
+    # mm: a correction segment is replayed as encoded (start and goal fixed), so it moves by its
+    # DMP's fit error (25 basis functions per s) plus what the previous segment's end hands on
+    # (5e-5 of the shift, 5 um): measured 0.122-0.161 mm over seeds 1-3; the limit is 1.5x the
+    # largest, rounded up.
+    max_fixed_deviation_mm: 0.25
+    # Start and goal moved by the same vector translate a DMP's rollout by it, so one DMP moves
+    # the correction by the shift up to its fit error (measured +0.06-0.07 mm): at least 99 %.
+    min_single_fraction: 0.99
+  # Tracking check: no limit here. Before anybody touches, the TCP lags the reference by the
+  # drive's delay, so the runner derives the limit from it: peak reference speed x (delay + one
+  # command period) + 0.1 mm (timed_error_budget.hpp; metric tracking_tcp_error_limit_mm).

@@ -54,5 +54,21 @@ coaching:
   join_period_ref: 0.3
   join_period: 0.01
   join_tolerance: 0.002   # m: eq. 4.30 smooths the curved retained path by about 1-2 mm
-  replan: {shift: [0.0, 0.0, 0.1], max_fixed_deviation_mm: 1.0, min_single_fraction: 0.5}   # m: start and goal 10 cm higher
-  max_tracking_error_mm: 3.0
+  # mm, the joined path's last sample to the retained path: there the retained path has been at
+  # rest for tail_time - 0.2 s and what is left of the join decays by about 0.6 per 0.3 s, so it
+  # ends far inside join_tolerance. Measured 0.0278-0.0285 mm over seeds 1-3 (the seed moves the
+  # release); the limit is 2x the largest, rounded up.
+  max_join_final_gap_mm: 0.06
+  replan:
+    shift: [0.0, 0.0, 0.1]   # m: start and goal 10 cm higher
+    # mm: a correction segment is replayed as encoded (start and goal fixed), so it moves by its
+    # DMP's fit error (25 basis functions per s) plus what the previous segment's end hands on
+    # (5e-5 of the shift, 5 um): measured 0.127-0.134 mm over seeds 1-3; the limit is 1.5x the
+    # largest, rounded up.
+    max_fixed_deviation_mm: 0.2
+    # Start and goal moved by the same vector translate a DMP's rollout by it, so one DMP moves
+    # the correction by the shift up to its fit error (measured +0.06-0.07 mm): at least 99 %.
+    min_single_fraction: 0.99
+  # Tracking check: no limit here. Before anybody touches, the TCP lags the reference by the
+  # drive's delay, so the runner derives the limit from it: peak reference speed x (delay + one
+  # command period) + 0.1 mm (timed_error_budget.hpp; metric tracking_tcp_error_limit_mm).

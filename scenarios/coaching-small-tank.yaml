@@ -55,4 +55,11 @@ coaching:
   join_period_ref: 0.3
   join_period: 0.01
   join_tolerance: 0.002   # m: eq. 4.30 smooths the curved retained path by about 1-2 mm
-  max_tracking_error_mm: 3.0
+  # mm, the joined path's last sample to the retained path: there the retained path has been at
+  # rest for tail_time - 0.2 s and what is left of the join decays by about 0.6 per 0.3 s, so it
+  # ends far inside join_tolerance. Measured 4.12e-5-4.25e-5 mm over seeds 1-3 (the seed moves the
+  # release); the limit is 2x the largest, rounded up.
+  max_join_final_gap_mm: 1.0e-4
+  # Tracking check: no limit here. Before anybody touches, the TCP lags the reference by the
+  # drive's delay, so the runner derives the limit from it: peak reference speed x (delay + one
+  # command period) + 0.1 mm (timed_error_budget.hpp; metric tracking_tcp_error_limit_mm).

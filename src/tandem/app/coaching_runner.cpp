@@ -14,6 +14,7 @@
 #include "tandem/app/run_output.hpp"
 #include "tandem/app/sim_run.hpp"
 #include "tandem/app/svg_plot.hpp"
+#include "tandem/app/timed_error_budget.hpp"
 #include "tandem/core/minimum_jerk_shape.hpp"
 #include "tandem/core/so3.hpp"
 #include "tandem/motion/dmp_obstacle_coupling.hpp"
@@ -292,6 +293,7 @@ class CoachingTruth : public runtime::Stage {
         t > s_.coaching.path.lead_time) {  // nobody touches yet
       tcp_error_.add((x - ref.position).norm());
       setpoint_error_.add((co.admittance.setpoint.position - ref.position).norm());
+      ref_speed_peak_ = std::max(ref_speed_peak_, program_.reference().velocity.head<3>().norm());
     }
     if (grasps_ > 0 && grasps_ == rejoins_ && phase == CoachingPhase::tracking &&
         !probe_.grasping())
@@ -331,6 +333,7 @@ class CoachingTruth : public runtime::Stage {
   double books_error_ = 0, spring_books_error_ = 0;  // J, largest over the periods
   double peak_correcting_speed_ = 0, braking_time_ = 0;
   double rejoin_time_max_ = 0;  // s, release to tracking, longest
+  double ref_speed_peak_ = 0;   // m/s, reference speed where tcp_error_ is measured, peak
   Accumulator tcp_error_, setpoint_error_, after_error_;
 
  private:
@@ -498,6 +501,10 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
     reach = std::max(reach, j.reach_time);
   }
   const double rejoin_max = truth.rejoin_time_max_;
+  // Before anybody touches, the TCP lags the reference by the drive's delay (the set-point is on
+  // the reference to 1e-3 mm: the F/T noise stays inside the dead-band), so the peak error is
+  // the peak speed times the delay (timed_error_budget.hpp).
+  const TimedErrorBudget tracking_budget = timed_error_budget(s.cell.servo, truth.ref_speed_peak_);
   const auto& nominal_k = c.controller.coaching.stiffness.nominal;
   auto& mv = run.metrics;
   mv = {
@@ -546,6 +553,11 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
        "mm"},
       {"tracking_tcp_error_max_mm", "TCP to reference while tracking, before anybody touches, max",
        1e3 * truth.tcp_error_.peak, "mm"},
+      {"tracking_tcp_error_limit_mm",
+       "limit of the tracking error from the drive delay (peak reference speed x delay + margin)",
+       1e3 * tracking_budget.limit, "mm"},
+      {"tracking_reference_speed_max", "reference speed while tracking, before anybody touches, max",
+       truth.ref_speed_peak_, "m/s"},
       {"tracking_setpoint_error_max_mm",
        "set-point to reference while tracking, before anybody touches, max",
        1e3 * truth.setpoint_error_.peak, "mm"},
@@ -643,12 +655,19 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
     failed.push_back(fmt::format(
         "joined path differs from the dense KKT solve of eq. 4.30 by {:.3g} (> {:g} m, rad)",
         dense_dev, kDenseJoinTolerance));
-  if (never_reached || final_gap > c.join_tolerance)
-    failed.push_back(fmt::format("a joined path ends {:.3f} mm from the retained path (> {:g} mm)",
-                                 1e3 * final_gap, 1e3 * c.join_tolerance));
-  if (1e3 * truth.tcp_error_.peak > c.max_tracking_error_mm)
-    failed.push_back(fmt::format("tracking error {:.3f} mm > {:g} mm before the first grasp",
-                                 1e3 * truth.tcp_error_.peak, c.max_tracking_error_mm));
+  // Every join gets within join_tolerance of the retained path and stays (the program's "on the
+  // path"), and ends on it: the last sample as close as the scenario says.
+  if (never_reached)
+    failed.push_back(fmt::format("a joined path never stays within {:g} mm of the retained path",
+                                 1e3 * c.join_tolerance));
+  if (1e3 * final_gap > c.max_join_final_gap_mm)
+    failed.push_back(fmt::format("a joined path ends {:.4f} mm from the retained path (> {:g} mm)",
+                                 1e3 * final_gap, c.max_join_final_gap_mm));
+  if (truth.tcp_error_.peak > tracking_budget.limit)
+    failed.push_back(fmt::format(
+        "tracking error {:.3f} mm > {:.3f} mm (the drive's delay at the peak speed) before the "
+        "first grasp",
+        1e3 * truth.tcp_error_.peak, 1e3 * tracking_budget.limit));
   if (program.controller().event_count() > 0)
     failed.push_back(fmt::format("{} controller fault events ({})",
                                  program.controller().event_count(), first_faults(rig.events, 5)));

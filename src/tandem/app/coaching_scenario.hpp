@@ -113,11 +113,14 @@ struct CoachingScenario {
   /// the retained path itself (ε weighs the curvature of y_opt, not of its deviation), so on a
   /// curved path y_opt keeps a small offset (about ε Δ⁴ y⁗: 1-2 mm on the scenarios' S-bend).
   double join_tolerance = 2e-3;
+  /// check: the joined path's last sample to the retained path (mm). At the end the retained path
+  /// has been at rest for tail_time − 0.2 s, and what is left of the join decays by about 0.6
+  /// per 0.3 s there (path_join.hpp): far below join_tolerance.
+  double max_join_final_gap_mm = 2.0;
   double record_rate = 100.0;       ///< Hz, trajectory record for the segmentation
   motion::SegmentationParams segmentation;
   CoachingReplanParams replan;
   CoachingObstacleParams obstacle;
-  double max_tracking_error_mm = 2.0;  ///< check: TCP to reference while tracking (before the first grasp)
 
   CoachingScenario() {
     // The hand pushes at the handle: translation only; the orientation follows the taught one.
@@ -132,11 +135,11 @@ struct CoachingScenario {
     v("join_period_ref", join_period_ref, Range::closed(1e-3, 5.0), "s");
     v("join_period", join_period, Range::closed(1e-3, 1.0), "s");
     v("join_tolerance", join_tolerance, Range::closed(1e-7, 0.01), "m");
+    v("max_join_final_gap_mm", max_join_final_gap_mm, Range::positive(), "mm");
     v("record_rate", record_rate, Range::closed(10.0, 1000.0), "Hz");
     v.section("segmentation", segmentation);
     v.section("replan", replan);
     v.section("obstacle", obstacle);
-    v("max_tracking_error_mm", max_tracking_error_mm, Range::positive(), "mm");
   }
 };
 

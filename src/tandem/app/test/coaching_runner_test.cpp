@@ -66,11 +66,16 @@ TEST(CoachingRunner, SingleCorrectionIsDetectedRejoinedAndKeptInPlace) {
   EXPECT_LE((j.joined.back().position - j.retained.back().position).norm(), s.coaching.join_tolerance);
   // The corresponding point is where the old path is at the release time.
   EXPECT_GT((j.corresponding.position - j.release.position).norm(), 0.005);
-  // Start and goal moved 10 cm: the segmented DMPs keep the correction (≤ 1 mm); one DMP moves
-  // it by about the shift.
-  EXPECT_LE(run.metric("replan_fixed_deviation_mm"), 1.0);
-  EXPECT_GT(run.metric("replan_single_deviation_mm"), 70.0);
-  EXPECT_LT(run.metric("replan_single_deviation_mm"), 130.0);
+  // Start and goal moved 10 cm: the segmented DMPs keep the correction (within the scenario's
+  // limit, 0.2 mm); one DMP moves it by the shift (a DMP's rollout translates with start and
+  // goal), up to its fit error.
+  EXPECT_LE(run.metric("replan_fixed_deviation_mm"), s.coaching.replan.max_fixed_deviation_mm);
+  EXPECT_GT(run.metric("replan_single_deviation_mm"), 99.0);
+  EXPECT_LT(run.metric("replan_single_deviation_mm"), 101.0);
+  // Tracking before the grasp: the TCP lags the reference by the drive's delay, no more.
+  EXPECT_LE(run.metric("tracking_tcp_error_max_mm"), run.metric("tracking_tcp_error_limit_mm"));
+  EXPECT_GT(run.metric("tracking_tcp_error_max_mm"),
+            0.5 * run.metric("tracking_tcp_error_limit_mm"));  // measured 0.26 of 0.43 mm
   EXPECT_EQ(run.metric("fault_events"), 0);
 }
 
@@ -83,7 +88,7 @@ TEST(CoachingRunner, RepulsiveBaselineChangesALongerStretchThanTheManualCorrecti
   EXPECT_GT(run.metric("manual_clearance_mm"), 0.0);
   EXPECT_GT(run.metric("baseline_changed_length_m"), run.metric("manual_changed_length_m"));
   EXPECT_GT(run.metric("manual_changed_length_m"), 0.02);
-  EXPECT_LE(run.metric("replan_fixed_deviation_mm"), 1.0);
+  EXPECT_LE(run.metric("replan_fixed_deviation_mm"), 0.25);  // the scenario's limit
 }
 
 TEST(CoachingRunner, MultipleCorrectionsInDifferentPlanes) {
@@ -116,6 +121,19 @@ TEST(CoachingRunner, TheSeedVariesTheCorrectionAndTheSameSeedRepeatsIt) {
   s.cell.seed = 4;
   const CoachingRun d = simulate_coaching(s);
   EXPECT_NE(c.metric("correction_size_mm"), d.metric("correction_size_mm"));
+}
+
+// The tracking limit is the drive's delay at the peak speed, so an error the drive does not
+// explain fails it: 50 urad steps of the measured joints give 0.71 mm against the 0.43 mm limit
+// (measured; the former fixed 3 mm limit let it pass).
+TEST(CoachingRunner, TrackingCheckFailsOnAnErrorTheDriveDoesNotExplain) {
+  Scenario s = load("coaching-single.yaml");
+  s.cell.encoder_resolution = 5e-5;  // rad
+  const CoachingRun run = simulate_coaching(s);
+  EXPECT_GT(run.metric("tracking_tcp_error_max_mm"), run.metric("tracking_tcp_error_limit_mm"));
+  bool named = false;
+  for (const auto& f : run.failed_checks) named = named || f.rfind("tracking error", 0) == 0;
+  EXPECT_TRUE(named);
 }
 
 TEST(CoachingRunner, BadCorrectionsAreRejectedAtLoadTime) {
