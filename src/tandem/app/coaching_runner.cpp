@@ -58,8 +58,7 @@ double dense_join_deviation(const CoachingJoin& j, double eps) {
   MatX retained(n, 6);
   for (Eigen::Index i = 0; i < n; ++i)
     retained.row(i) = coords(j.retained[static_cast<std::size_t>(i)]).transpose();
-  const MatX y =
-      motion::dense_join_kkt(retained, coords(j.release_prev), coords(j.release), eps);
+  const MatX y = motion::dense_join_kkt(retained, coords(j.release_prev), coords(j.release), eps);
   double dev = 0.0;
   for (Eigen::Index i = 0; i < n; ++i)
     dev = std::max(dev, (coords(j.joined[static_cast<std::size_t>(i)]).transpose() - y.row(i))
@@ -556,8 +555,8 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
       {"tracking_tcp_error_limit_mm",
        "limit of the tracking error from the drive delay (peak reference speed x delay + margin)",
        1e3 * tracking_budget.limit, "mm"},
-      {"tracking_reference_speed_max", "reference speed while tracking, before anybody touches, max",
-       truth.ref_speed_peak_, "m/s"},
+      {"tracking_reference_speed_max",
+       "reference speed while tracking, before anybody touches, max", truth.ref_speed_peak_, "m/s"},
       {"tracking_setpoint_error_max_mm",
        "set-point to reference while tracking, before anybody touches, max",
        1e3 * truth.setpoint_error_.peak, "mm"},

@@ -15,7 +15,7 @@ namespace tandem::app {
 
 class IntentWander {
  public:
-  /// `amplitude` m per axis (0: no wander); the phases from `seed` (the same seed: the same wander).
+  /// `amplitude` m per axis (0: no wander); the phases from `seed` (same seed, same wander).
   IntentWander(double amplitude, std::uint32_t seed);
   /// The offset of the intent `t` s after the wander starts (zero for t ≤ 0). Real-time safe.
   Vec3 at(double t) const noexcept;

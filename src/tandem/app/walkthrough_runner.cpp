@@ -5,16 +5,16 @@
 
 #include <fmt/format.h>
 
+#include "tandem/app/painting_path.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
-#include "tandem/app/painting_path.hpp"
 #include "tandem/app/run_output.hpp"
 #include "tandem/app/sim_run.hpp"
+#include "tandem/app/svg_plot.hpp"
 #include "tandem/app/timed_error_budget.hpp"
 #include "tandem/app/walkthrough_painter.hpp"
 #include "tandem/app/walkthrough_playback_error.hpp"
 #include "tandem/app/walkthrough_stage.hpp"
-#include "tandem/app/svg_plot.hpp"
 #include "tandem/runtime/recorder.hpp"
 #include "tandem/runtime/sim_rig.hpp"
 #include "tandem/sim/cell.hpp"

@@ -150,10 +150,10 @@ MatX dense_join_kkt(const MatX& y_rtn, const VecX& release_prev, const VecX& rel
                     double epsilon, MatX* lambda) {
   const auto n = y_rtn.rows(), d = y_rtn.cols();
   if (n < 3 || release_prev.size() != d || release.size() != d)
-    throw ConfigError("dense_join_kkt", "y_rtn/release",
-                      fmt::format("{} x {}, {}/{} entries", n, d, release_prev.size(),
-                                  release.size()),
-                      "at least 3 samples and the release samples with the DOFs of y_rtn");
+    throw ConfigError(
+        "dense_join_kkt", "y_rtn/release",
+        fmt::format("{} x {}, {}/{} entries", n, d, release_prev.size(), release.size()),
+        "at least 3 samples and the release samples with the DOFs of y_rtn");
   MatX D = MatX::Zero(n - 2, n);  // second difference
   for (Eigen::Index i = 0; i + 2 < n; ++i) {
     D(i, i) = 1.0;
