@@ -6,14 +6,15 @@
 #include <limits>
 
 #include <fmt/format.h>
-#include <Eigen/LU>
 
 #include "tandem/app/coaching_stage.hpp"
+#include "tandem/app/intent_wander.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/run_output.hpp"
 #include "tandem/app/sim_run.hpp"
 #include "tandem/app/svg_plot.hpp"
+#include "tandem/app/timed_error_budget.hpp"
 #include "tandem/core/minimum_jerk_shape.hpp"
 #include "tandem/core/so3.hpp"
 #include "tandem/motion/dmp_obstacle_coupling.hpp"
@@ -42,11 +43,10 @@ constexpr double kTankFloorRounding = 1e-12;
 constexpr double kBooksTolerance = 1e-9;      ///< J, see the checks
 constexpr double kDenseJoinTolerance = 1e-8;  ///< m, rad, see the checks
 
-/// Eq. 4.30 solved independently of motion::PathJoiner (which eliminates the constraints and
-/// factorises the banded reduced system): the full dense KKT system [2H Aᵀ; A 0][y; λ] =
-/// [2 y_rtn; b], H = I + ε DᵀD, by LU with partial pivoting, in the chart of join_pose_path
-/// (positions; log(q q_release⁻¹)). Returns the largest difference to `j.joined` over the
-/// samples and the 6 coordinates (m, rad).
+/// The joined path against eq. 4.30 solved independently of motion::PathJoiner (the dense KKT
+/// solve motion::dense_join_kkt, also the reference of path_join_test), in the chart of
+/// join_pose_path (positions; log(q q_release⁻¹)). Returns the largest difference to `j.joined`
+/// over the samples and the 6 coordinates (m, rad).
 double dense_join_deviation(const CoachingJoin& j, double eps) {
   const auto n = static_cast<Eigen::Index>(j.retained.size());
   const Quat qi = j.release.orientation.normalized().conjugate();
@@ -55,24 +55,10 @@ double dense_join_deviation(const CoachingJoin& j, double eps) {
     v << X.position, quat_log(X.orientation * qi);
     return v;
   };
-  MatX K = MatX::Zero(n + 2, n + 2);
-  for (Eigen::Index i = 0; i + 2 < n; ++i) {  // 2 ε DᵀD, D the second difference
-    const Eigen::Index c[3] = {i, i + 1, i + 2};
-    const double d[3] = {1.0, -2.0, 1.0};
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) K(c[a], c[b]) += 2.0 * eps * d[a] * d[b];
-  }
-  K.topLeftCorner(n, n).diagonal().array() += 2.0;
-  K(n, 0) = K(0, n) = 1.0;          // y[0] = y_cr[N]
-  K(n + 1, 0) = K(0, n + 1) = 1.0;  // y[0] − y[1] = y_cr[N−1] − y_cr[N]
-  K(n + 1, 1) = K(1, n + 1) = -1.0;
-  MatX rhs(n + 2, 6);
+  MatX retained(n, 6);
   for (Eigen::Index i = 0; i < n; ++i)
-    rhs.row(i) = 2.0 * coords(j.retained[static_cast<std::size_t>(i)]).transpose();
-  const Vec6 last = coords(j.release), prev = coords(j.release_prev);
-  rhs.row(n) = last.transpose();
-  rhs.row(n + 1) = (prev - last).transpose();
-  const MatX y = K.partialPivLu().solve(rhs);
+    retained.row(i) = coords(j.retained[static_cast<std::size_t>(i)]).transpose();
+  const MatX y = motion::dense_join_kkt(retained, coords(j.release_prev), coords(j.release), eps);
   double dev = 0.0;
   for (Eigen::Index i = 0; i < n; ++i)
     dev = std::max(dev, (coords(j.joined[static_cast<std::size_t>(i)]).transpose() - y.row(i))
@@ -156,31 +142,43 @@ double clearance(const std::vector<Vec3>& path, const Vec3& o, double r) {
 /// The simulated operator as a stage: along the nominal path plus the correction offset while
 /// grasping; the hand hovers at the handle otherwise (so that a grasp starts where the handle
 /// is). Grasping, the person moves the hand on with the path from where the handle was at the
-/// grasp, plus the correction offset (so the intent is continuous at the grasp).
+/// grasp, plus the correction offset (so the intent is continuous at the grasp), plus their own
+/// wander from the grasp on (seeded from `seed`, cell.seed: each seed a different repetition).
 class CoachingOperator : public runtime::Stage {
  public:
-  CoachingOperator(const CoachingScenario& c, const NominalPath& nominal, const Vec3& p_tcp_handle,
-                   double period, const runtime::SimProbe& probe, runtime::SimPerson& person)
+  CoachingOperator(const CoachingScenario& c, int seed, const NominalPath& nominal,
+                   const Vec3& p_tcp_handle, double period, const runtime::SimProbe& probe,
+                   runtime::SimPerson& person)
       : c_(c),
         nominal_(nominal),
         p_tcp_handle_(p_tcp_handle),
         period_(period),
         probe_(probe),
-        person_(person) {}
+        person_(person),
+        active_(c.corrections.size()) {
+    // Correction k: seed 7919 cell.seed + k (mod 2^32), so corrections differ within a run too.
+    wander_.reserve(c.corrections.size());
+    for (std::size_t k = 0; k < c.corrections.size(); ++k)
+      wander_.emplace_back(c.intent_wander, static_cast<std::uint32_t>(seed) * 7919u +
+                                                static_cast<std::uint32_t>(k));
+  }
   const char* name() const noexcept override { return "coaching_operator"; }
   void update(runtime::Cycle& cy) noexcept override {
     const double t = cy.time;
     Vec3 intent = probe_.handle_position();
-    const CoachingCorrection* now = nullptr;
-    for (const auto& corr : c_.corrections)
-      if (t >= corr.start && t < corr.end) now = &corr;
+    std::size_t now = c_.corrections.size();  // none
+    for (std::size_t k = 0; k < c_.corrections.size(); ++k)
+      if (t >= c_.corrections[k].start && t < c_.corrections[k].end) now = k;
     if (now != active_) {
       active_ = now;
-      if (now) grasp_handle_ = probe_.handle_position() - nominal_.pose(t) * p_tcp_handle_;
+      if (now < c_.corrections.size())
+        grasp_handle_ = probe_.handle_position() - nominal_.pose(t) * p_tcp_handle_;
     }
-    if (now)
+    if (now < c_.corrections.size()) {
+      const CoachingCorrection& corr = c_.corrections[now];
       intent = nominal_.pose(t) * p_tcp_handle_ + grasp_handle_ +
-               now->offset * correction_profile(*now, t);
+               corr.offset * correction_profile(corr, t) + wander_[now].at(t - corr.start);
+    }
     const Vec3 v_intent = have_intent_ ? Vec3((intent - intent_) / period_) : Vec3::Zero();
     intent_ = intent;
     have_intent_ = true;
@@ -195,8 +193,9 @@ class CoachingOperator : public runtime::Stage {
   double period_;
   const runtime::SimProbe& probe_;
   runtime::SimPerson& person_;
-  const CoachingCorrection* active_ = nullptr;  // the correction the hand is doing now
-  Vec3 grasp_handle_{Vec3::Zero()};             // handle minus nominal handle point at the grasp
+  std::vector<IntentWander> wander_;  // one per correction
+  std::size_t active_;                // the correction the hand is doing now (size(): none)
+  Vec3 grasp_handle_{Vec3::Zero()};   // handle minus nominal handle point at the grasp
   Vec3 intent_{Vec3::Zero()};
   bool have_intent_ = false;
 };
@@ -293,6 +292,7 @@ class CoachingTruth : public runtime::Stage {
         t > s_.coaching.path.lead_time) {  // nobody touches yet
       tcp_error_.add((x - ref.position).norm());
       setpoint_error_.add((co.admittance.setpoint.position - ref.position).norm());
+      ref_speed_peak_ = std::max(ref_speed_peak_, program_.reference().velocity.head<3>().norm());
     }
     if (grasps_ > 0 && grasps_ == rejoins_ && phase == CoachingPhase::tracking &&
         !probe_.grasping())
@@ -332,6 +332,7 @@ class CoachingTruth : public runtime::Stage {
   double books_error_ = 0, spring_books_error_ = 0;  // J, largest over the periods
   double peak_correcting_speed_ = 0, braking_time_ = 0;
   double rejoin_time_max_ = 0;  // s, release to tracking, longest
+  double ref_speed_peak_ = 0;   // m/s, reference speed where tcp_error_ is measured, peak
   Accumulator tcp_error_, setpoint_error_, after_error_;
 
  private:
@@ -388,7 +389,7 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
   for (const auto& corr : c.corrections) hand.grasps.emplace_back(corr.start, corr.end);
   sim::Cell cell(robot, tool, s.cell, true, hand);
   runtime::SimRig rig(cell, period, worker_latency_periods);
-  CoachingOperator op(c, nominal, p_tcp_handle, period, rig.probe, rig.person);
+  CoachingOperator op(c, s.cell.seed, nominal, p_tcp_handle, period, rig.probe, rig.person);
   CoachingStage program(s, nominal, period, rig.lane);
   CoachingTruth truth(s, program, op, rig.probe, period);
   rig.add(stages_before).add(op).add(program).add(truth).add(stages_after);
@@ -492,6 +493,10 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
     reach = std::max(reach, j.reach_time);
   }
   const double rejoin_max = truth.rejoin_time_max_;
+  // Before anybody touches, the TCP lags the reference by the drive's delay (the set-point is on
+  // the reference to 1e-3 mm: the F/T noise stays inside the dead-band), so the peak error is
+  // the peak speed times the delay (timed_error_budget.hpp).
+  const TimedErrorBudget tracking_budget = timed_error_budget(s.cell.servo, truth.ref_speed_peak_);
   const auto& nominal_k = c.controller.coaching.stiffness.nominal;
   auto& mv = run.metrics;
   mv = {
@@ -540,6 +545,11 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
        "mm"},
       {"tracking_tcp_error_max_mm", "TCP to reference while tracking, before anybody touches, max",
        1e3 * truth.tcp_error_.peak, "mm"},
+      {"tracking_tcp_error_limit_mm",
+       "limit of the tracking error from the drive delay (peak reference speed x delay + margin)",
+       1e3 * tracking_budget.limit, "mm"},
+      {"tracking_reference_speed_max",
+       "reference speed while tracking, before anybody touches, max", truth.ref_speed_peak_, "m/s"},
       {"tracking_setpoint_error_max_mm",
        "set-point to reference while tracking, before anybody touches, max",
        1e3 * truth.setpoint_error_.peak, "mm"},
@@ -631,18 +641,25 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
   // The constraints of eq. 4.30 hold by construction (the solver assigns the first two samples);
   // the optimum itself is checked against the dense solve. Both solves are exact up to rounding
   // amplified by cond(I + eps D'D) <= 1 + 16 eps = 2.6e7 (eps = 2 at 0.3 s carried to 10 ms):
-  // 2.6e7 x 2.2e-16 x ~1 m = 6e-9 m, hence 1e-8 (measured 6e-11 to 1.2e-10 on the shipped
-  // scenarios).
+  // 2.6e7 x 2.2e-16 x ~1 m = 6e-9 m, hence 1e-8 (measured 2.2e-10 to 3.5e-10 on the shipped
+  // scenarios, seeds 1-5).
   if (dense_dev > kDenseJoinTolerance)
     failed.push_back(fmt::format(
         "joined path differs from the dense KKT solve of eq. 4.30 by {:.3g} (> {:g} m, rad)",
         dense_dev, kDenseJoinTolerance));
-  if (never_reached || final_gap > c.join_tolerance)
-    failed.push_back(fmt::format("a joined path ends {:.3f} mm from the retained path (> {:g} mm)",
-                                 1e3 * final_gap, 1e3 * c.join_tolerance));
-  if (1e3 * truth.tcp_error_.peak > c.max_tracking_error_mm)
-    failed.push_back(fmt::format("tracking error {:.3f} mm > {:g} mm before the first grasp",
-                                 1e3 * truth.tcp_error_.peak, c.max_tracking_error_mm));
+  // Every join gets within join_tolerance of the retained path and stays (the program's "on the
+  // path"), and ends on it: the last sample as close as the scenario says.
+  if (never_reached)
+    failed.push_back(fmt::format("a joined path never stays within {:g} mm of the retained path",
+                                 1e3 * c.join_tolerance));
+  if (1e3 * final_gap > c.max_join_final_gap_mm)
+    failed.push_back(fmt::format("a joined path ends {:.4f} mm from the retained path (> {:g} mm)",
+                                 1e3 * final_gap, c.max_join_final_gap_mm));
+  if (truth.tcp_error_.peak > tracking_budget.limit)
+    failed.push_back(fmt::format(
+        "tracking error {:.3f} mm > {:.3f} mm (the drive's delay at the peak speed) before the "
+        "first grasp",
+        1e3 * truth.tcp_error_.peak, 1e3 * tracking_budget.limit));
   if (program.controller().event_count() > 0)
     failed.push_back(fmt::format("{} controller fault events ({})",
                                  program.controller().event_count(), rig.events.first(CoachingStage::kFaultEvent, 5)));
