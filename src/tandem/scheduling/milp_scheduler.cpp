@@ -74,22 +74,11 @@ void build_layer_one_milp(const TaskModel& m, const PlanContext& ctx, double upp
 
   // Heads (earliest starts) and tails (least time after an end) bound every start:
   // s_i in [head_i, H - tail_i - min_w t_iw], which gives each disjunction its own small M.
-  const std::vector<double> tail = tail_lengths(m, ctx);
-  std::vector<double> dmin(u(n), kInf), head(u(n), -1.0);
+  const std::vector<double> tail = tail_lengths(m, ctx), head = head_lengths(m, ctx);
+  std::vector<double> dmin(u(n), kInf);
   for (int i : pend)
     for (int w = 0; w < nw; ++w)
       if (ctx.allowed(m, i, w)) dmin[u(i)] = std::min(dmin[u(i)], m.duration(i, w));
-  auto head_of = [&](auto&& self, int i) -> double {
-    if (head[u(i)] >= 0.0) return head[u(i)];
-    double ready_min = kInf;
-    for (int w = 0; w < nw; ++w)
-      if (ctx.allowed(m, i, w)) ready_min = std::min(ready_min, ctx.ready(w));
-    double h = std::max(ctx.release(i), ready_min);
-    for (int j : m.tasks[u(i)].predecessors)
-      if (ctx.is_pending(j)) h = std::max(h, self(self, j) + dmin[u(j)]);
-    return head[u(i)] = h;
-  };
-  for (int i : pend) head_of(head_of, i);
   auto latest_end = [&](int i) { return horizon - tail[u(i)]; };
 
   // Columns: x_iw, s_i, c, y_ij.

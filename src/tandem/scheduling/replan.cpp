@@ -131,8 +131,8 @@ Schedule adjust_plan(const TaskModel& m, const Schedule& plan, const PlanContext
 
 double plan_lower_bound(const TaskModel& m, const PlanContext& ctx) {
   const int n = m.task_count(), nw = m.worker_count();
-  const std::vector<double> tail = tail_lengths(m, ctx);
-  std::vector<double> dmin(u(n), kInf), head(u(n), -1.0);
+  const std::vector<double> tail = tail_lengths(m, ctx), head = head_lengths(m, ctx);
+  std::vector<double> dmin(u(n), kInf);
   double cost = 0.0, work = 0.0, mk = ctx.now, ready_sum = 0.0;
   for (int w = 0; w < nw; ++w) mk = std::max(mk, ctx.ready(w)), ready_sum += ctx.ready(w);
   for (int i = 0; i < n; ++i) {
@@ -144,18 +144,8 @@ double plan_lower_bound(const TaskModel& m, const PlanContext& ctx) {
     cost += c;
     work += dmin[u(i)];
   }
-  auto head_of = [&](auto&& self, int i) -> double {
-    if (head[u(i)] >= 0.0) return head[u(i)];
-    double ready_min = kInf;
-    for (int w = 0; w < nw; ++w)
-      if (ctx.allowed(m, i, w)) ready_min = std::min(ready_min, ctx.ready(w));
-    double h = std::max(ctx.release(i), ready_min);
-    for (int j : m.tasks[u(i)].predecessors)
-      if (ctx.is_pending(j)) h = std::max(h, self(self, j) + dmin[u(j)]);
-    return head[u(i)] = h;
-  };
   for (int i = 0; i < n; ++i)
-    if (ctx.is_pending(i)) mk = std::max(mk, head_of(head_of, i) + dmin[u(i)] + tail[u(i)]);
+    if (ctx.is_pending(i)) mk = std::max(mk, head[u(i)] + dmin[u(i)] + tail[u(i)]);
   // Every worker w is busy at most c − ready_w, and the work is at least Σ min durations.
   mk = std::max(mk, (work + ready_sum) / nw);
   return mk + cost;

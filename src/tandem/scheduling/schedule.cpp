@@ -83,6 +83,25 @@ std::vector<double> tail_lengths(const TaskModel& m, const PlanContext& ctx) {
   return tail;
 }
 
+std::vector<double> head_lengths(const TaskModel& m, const PlanContext& ctx) {
+  const int n = m.task_count(), nw = m.worker_count();
+  std::vector<double> head(u(n), -1.0);
+  auto rec = [&](auto&& self, int i) -> double {
+    if (head[u(i)] >= 0.0) return head[u(i)];
+    double ready_min = kInf;
+    for (int w = 0; w < nw; ++w)
+      if (ctx.allowed(m, i, w)) ready_min = std::min(ready_min, ctx.ready(w));
+    double h = std::max(ctx.release(i), ready_min);
+    for (int j : m.tasks[u(i)].predecessors)
+      if (ctx.is_pending(j)) h = std::max(h, self(self, j) + min_duration(m, ctx, j));
+    return head[u(i)] = h;
+  };
+  for (int i = 0; i < n; ++i)
+    if (ctx.is_pending(i)) rec(rec, i);
+  for (auto& h : head) h = std::max(h, 0.0);
+  return head;
+}
+
 Schedule build_schedule(const TaskModel& m, const std::vector<int>& order,
                         const std::vector<int>& assign, const PlanContext& ctx) {
   Schedule s = empty_schedule(m);

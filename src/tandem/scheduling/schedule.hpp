@@ -77,6 +77,11 @@ Schedule build_schedule(const TaskModel& m, const std::vector<int>& order,
 /// time from a task's end to the end of the cycle.
 std::vector<double> tail_lengths(const TaskModel& m, const PlanContext& ctx = {});
 
+/// Earliest start of each pending task, s: its release, the earliest ready time of a worker
+/// allowed to do it, and the longest chain of minimum durations of its pending predecessors
+/// (0 for tasks not pending). A lower bound on its start in every feasible plan.
+std::vector<double> head_lengths(const TaskModel& m, const PlanContext& ctx = {});
+
 /// List scheduling (no optimisation): repeatedly take the ready task with the longest tail and
 /// put it on the allowed worker that finishes it earliest; with `cost_aware`, on the worker
 /// minimising finish time + p_iw. Status ok; proven_optimal false.

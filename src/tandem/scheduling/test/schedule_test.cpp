@@ -65,6 +65,10 @@ TEST(BuildSchedule, LeftShiftsAndHonoursReleaseAndReadyTimes) {
   const auto tail = tail_lengths(m);
   EXPECT_DOUBLE_EQ(tail[0], 2.0);
   EXPECT_DOUBLE_EQ(tail[1], 0.0);
+  // Heads: a waits for the worker (6 > its release 5); b for a's shortest duration after that.
+  const auto head = head_lengths(m, ctx);
+  EXPECT_DOUBLE_EQ(head[0], 6.0);
+  EXPECT_DOUBLE_EQ(head[1], 9.0);
 }
 
 }  // namespace
