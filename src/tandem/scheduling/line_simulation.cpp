@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <limits>
 #include <random>
 
@@ -12,23 +11,9 @@
 
 namespace tandem::scheduling {
 
-const char* to_string(Method m) noexcept {
-  switch (m) {
-    case Method::static_plan:
-      return "static";
-    case Method::two_layer:
-      return "two_layer";
-    case Method::greedy:
-      return "greedy";
-  }
-  return "?";
-}
-
 namespace {
 constexpr double kEps = 1e-9;
 std::size_t u(int i) { return static_cast<std::size_t>(i); }
-
-/// Minimum-jerk blend 0..1.
 
 /// A reference hand path: minimum-jerk reaches between seeded waypoints in a 0.6 m box.
 struct HandPath {
@@ -39,6 +24,56 @@ struct HandPath {
     return points[k] + (points[k + 1] - points[k]) * minimum_jerk_shape(x - static_cast<double>(k));
   }
 };
+
+const LineSimParams& checked(const TaskModel& m, const Schedule& plan, const LineSimParams& p) {
+  validate_params(p, "LineSimParams");
+  if (p.pause_min > p.pause_max)
+    throw ConfigError("LineSimParams", "pause_min", fmt::format("{}", p.pause_min),
+                      "pause_min <= pause_max");
+  if (!plan.feasible() || plan.worker_of.size() != u(m.task_count()) ||
+      plan.by_worker.size() != u(m.worker_count()))
+    throw ConfigError("LineSimulation", "plan", "infeasible", "a feasible plan of the model");
+  return p;
+}
+
+std::vector<HandPath> make_paths(const TaskModel& m) {
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> box(-0.3, 0.3);
+  std::vector<HandPath> paths;
+  for (int i = 0; i < m.task_count(); ++i) {
+    HandPath hp;
+    const int reaches = 3 + i % 4;
+    for (int k = 0; k <= reaches; ++k) hp.points.emplace_back(box(rng), box(rng), 0.2 + box(rng) / 3);
+    paths.push_back(hp);
+  }
+  return paths;
+}
+
+/// Per task, OE-DTW on the reference execution at the nominal pace of the first person able
+/// to do it, sampled at the tracker period (nullptr: no person can do the task).
+std::vector<std::unique_ptr<OeDtw>> make_predictors(const TaskModel& m,
+                                                    const std::vector<HandPath>& paths,
+                                                    double sample_period) {
+  std::vector<std::unique_ptr<OeDtw>> dtw;
+  for (int i = 0; i < m.task_count(); ++i) {
+    int h = -1;
+    for (int w = 0; w < m.worker_count(); ++w)
+      if (h < 0 && m.workers[u(w)].kind == WorkerKind::human && m.can_do(i, w)) h = w;
+    if (h < 0) {
+      dtw.emplace_back(nullptr);
+      continue;
+    }
+    const double d = m.duration(i, h);
+    std::vector<Vec3> ref;
+    std::vector<double> t;
+    for (double tau = 0.0; tau <= d + kEps; tau += sample_period) {
+      ref.push_back(paths[u(i)].at(tau / d));
+      t.push_back(tau);
+    }
+    dtw.emplace_back(std::make_unique<OeDtw>(ref, t));
+  }
+  return dtw;
+}
 }  // namespace
 
 struct LineSimulation::Impl {
@@ -46,52 +81,20 @@ struct LineSimulation::Impl {
   Schedule plan;
   PlannerService& layer1;
   LineSimParams p;
-  std::vector<std::vector<char>> reach;
-  std::vector<double> tail, dmin;
-  std::vector<HandPath> paths;              // per task
-  std::vector<std::unique_ptr<OeDtw>> dtw;  // per task a person can do
-  std::vector<int> humans, robots;
+  std::vector<HandPath> paths;  // per task
+  std::vector<int> humans;
+  Coordinator coord;  // layer 2 (the method is set per cycle)
 
   Impl(const TaskModel& model, Schedule s, PlannerService& l1, const LineSimParams& params)
-      : m(model), plan(std::move(s)), layer1(l1), p(params) {
-    validate_params(p, "LineSimParams");
-    if (p.pause_min > p.pause_max)
-      throw ConfigError("LineSimParams", "pause_min", fmt::format("{}", p.pause_min),
-                        "pause_min <= pause_max");
-    if (!plan.feasible() || plan.worker_of.size() != u(m.task_count()))
-      throw ConfigError("LineSimulation", "plan", "infeasible", "a feasible plan of the model");
-    reach = m.transitive_predecessors();
-    tail = tail_lengths(m);
-    dmin.assign(u(m.task_count()), kInf);
+      : m(model),
+        plan(std::move(s)),
+        layer1(l1),
+        p(checked(model, plan, params)),
+        paths(make_paths(model)),
+        coord(model, make_predictors(model, paths, p.sample_period),
+              {Method::two_layer, p.max_robot_failures}) {
     for (int w = 0; w < m.worker_count(); ++w)
-      (m.workers[u(w)].kind == WorkerKind::human ? humans : robots).push_back(w);
-    std::mt19937 rng(12345);
-    std::uniform_real_distribution<double> box(-0.3, 0.3);
-    for (int i = 0; i < m.task_count(); ++i) {
-      for (int w = 0; w < m.worker_count(); ++w)
-        if (m.can_do(i, w)) dmin[u(i)] = std::min(dmin[u(i)], m.duration(i, w));
-      HandPath hp;
-      const int reaches = 3 + i % 4;
-      for (int k = 0; k <= reaches; ++k)
-        hp.points.emplace_back(box(rng), box(rng), 0.2 + box(rng) / 3);
-      paths.push_back(hp);
-      // Reference execution at the nominal pace of the first person able to do the task.
-      int h = -1;
-      for (int w : humans)
-        if (h < 0 && m.can_do(i, w)) h = w;
-      if (h < 0) {
-        dtw.emplace_back(nullptr);
-        continue;
-      }
-      const double d = m.duration(i, h);
-      std::vector<Vec3> ref;
-      std::vector<double> t;
-      for (double tau = 0.0; tau <= d + kEps; tau += p.sample_period) {
-        ref.push_back(hp.at(tau / d));
-        t.push_back(tau);
-      }
-      dtw.emplace_back(std::make_unique<OeDtw>(ref, t));
-    }
+      if (coord.is_human(w)) humans.push_back(w);
   }
 
   CycleMetrics run(Method method, std::uint64_t seed);
@@ -156,172 +159,76 @@ CycleMetrics LineSimulation::Impl::run(Method method, std::uint64_t seed) {
   auto noise = [&, standard = std::normal_distribution<double>(0.0, 1.0)](
                    std::mt19937_64& g) mutable { return p.tracker_noise * standard(g); };
 
-  struct Running {
-    int task = -1;
-    double start = 0.0, end = 0.0, nominal = 0.0, active = 0.0;  // active: work time w/o pause
+  // What the simulated worker really does (the coordinator knows start, nominal, prediction).
+  struct Truth {
+    double end = 0.0, active = 0.0;  // active: work time without the pause
     bool fails = false;
-    double predicted_end = 0.0;
-    std::size_t exec_index = 0;
   };
-  std::vector<Running> run(u(nw));
-  std::vector<char> done(u(n), 0), started(u(n), 0), forbidden(u(n * nw), 0);
-  std::vector<int> attempts(u(n), 0), failures(u(n), 0);
+  std::vector<Truth> truth(u(nw));
+  std::vector<int> attempts(u(n), 0);
   std::vector<double> busy(u(nw), 0.0);
   std::vector<char> oop_decided(u(nw), 0);
-  std::vector<std::deque<int>> queue(u(nw));
-  for (int w = 0; w < nw; ++w)
-    for (const auto& e : plan.by_worker[u(w)]) queue[u(w)].push_back(e.task);
+  coord.begin_cycle(plan, method, 0.0);
   CycleMetrics out;
   double t = 0.0, next_tick = p.sample_period;
-  int left = n;
-  bool replan = false;
 
-  auto is_human = [&](int w) { return m.workers[u(w)].kind == WorkerKind::human; };
-  auto ready = [&](int i) {
-    if (started[u(i)]) return false;
-    for (int q : m.tasks[u(i)].predecessors)
-      if (!done[u(q)]) return false;
-    return true;
-  };
-  auto expected_end = [&](int w) {
-    const Running& r = run[u(w)];
-    if (r.task < 0) return t;
-    return std::max(
-        t, method == Method::two_layer && is_human(w) ? r.predicted_end : r.start + r.nominal);
-  };
-  auto remove_from_queues = [&](int i) {
-    for (auto& q : queue) q.erase(std::remove(q.begin(), q.end(), i), q.end());
-  };
   auto start = [&](int w, int i, bool out_of_order, bool out_of_plan) {
-    Running& r = run[u(w)];
-    r.task = i;
-    r.start = t;
-    r.nominal = m.duration(i, w);
+    Truth& r = truth[u(w)];
+    const double nominal = m.duration(i, w);
     r.fails = false;
-    if (is_human(w)) {
-      r.active = r.nominal * factor[u(i)];
+    if (coord.is_human(w)) {
+      r.active = nominal * factor[u(i)];
       r.end = t + r.active + pause[u(i)];
-      if (dtw[u(i)]) dtw[u(i)]->reset();
     } else {
-      r.active = r.nominal;
-      r.end = t + r.nominal;
+      r.active = nominal;
+      r.end = t + nominal;
       r.fails = fail_draw[u(i)][u(std::min(attempts[u(i)], 15))] < p.robot_failure_probability;
       ++attempts[u(i)];
     }
-    r.predicted_end = t + r.nominal;
-    started[u(i)] = 1;
+    if (out_of_plan)
+      coord.out_of_plan(w, i, t);  // two_layer: requests a re-plan
+    else
+      coord.task_started(w, i, t);
     oop_decided[u(w)] = 0;
-    remove_from_queues(i);
-    r.exec_index = out.executed.size();
     out.executed.push_back({i, w, t, r.end, r.fails, out_of_order, out_of_plan});
   };
   auto do_replan = [&]() {
-    PlanContext ctx;
-    ctx.now = t;
-    ctx.pending.assign(u(n), 0);
-    ctx.task_release.assign(u(n), t);
-    ctx.worker_ready.assign(u(nw), t);
-    ctx.forbidden = forbidden;
-    for (int i = 0; i < n; ++i) ctx.pending[u(i)] = started[u(i)] ? 0 : 1;
-    for (int w = 0; w < nw; ++w) {
-      ctx.worker_ready[u(w)] = expected_end(w);
-      const int rt = run[u(w)].task;
-      if (rt < 0) continue;
-      for (int i = 0; i < n; ++i)
-        if (ctx.pending[u(i)] && reach[u(i)][u(rt)])
-          ctx.task_release[u(i)] = std::max(ctx.task_release[u(i)], expected_end(w));
-    }
-    const Schedule s = layer1.plan(m, ctx);
+    const Schedule s = layer1.plan(m, coord.replan_context(t));
     ++out.replans;
-    if (!s.feasible() || s.by_worker.size() != u(nw)) return;
-    for (int w = 0; w < nw; ++w) {
-      queue[u(w)].clear();
-      for (const auto& e : s.by_worker[u(w)]) queue[u(w)].push_back(e.task);
-    }
+    coord.apply_plan(s);
   };
-
-  auto decide_greedy = [&](int w) {
-    std::vector<int> cand;
-    for (int i = 0; i < n; ++i)
-      if (ready(i) && m.can_do(i, w)) cand.push_back(i);
-    std::stable_sort(cand.begin(), cand.end(), [&](int a, int b) {
-      return tail[u(a)] + dmin[u(a)] > tail[u(b)] + dmin[u(b)];
-    });
-    for (int i : cand) {
-      const double mine = t + m.duration(i, w);
-      bool best = true;
-      for (int v = 0; v < nw; ++v)
-        if (v != w && m.can_do(i, v) && expected_end(v) + m.duration(i, v) < mine - kEps)
-          best = false;
-      if (best) {
-        start(w, i, false, false);
-        return true;
-      }
+  // An idle worker: what layer 2 (or greedy) dispatches, else for a person under a plan, once
+  // per idle spell, maybe a ready task planned for a robot (the person's own choice).
+  auto decide = [&](int w) {
+    const Dispatch d = coord.next_dispatch(w, t);
+    if (d.task >= 0) {
+      start(w, d.task, d.out_of_order, false);
+      out.dispatches += d.out_of_order ? 1 : 0;
+      return true;
     }
-    return false;
-  };
-  auto decide_planned = [&](int w) {
-    auto& q = queue[u(w)];
-    if (is_human(w)) {
-      if (!q.empty() && ready(q.front())) {
-        start(w, q.front(), false, false);
-        return true;
-      }
-      // Idle person: once per idle spell, may take a ready task planned for a robot.
-      if (oop_decided[u(w)]) return false;
-      oop_decided[u(w)] = 1;
-      if (unif(choice_rng) >= p.out_of_plan_probability) return false;
-      for (int r : robots)
-        for (int i : queue[u(r)])
-          if (ready(i) && m.can_do(i, w)) {
-            start(w, i, false, true);
-            ++out.out_of_plan;
-            if (method == Method::two_layer) replan = true;
-            return true;
-          }
-      return false;
-    }
-    if (method == Method::static_plan) {
-      if (!q.empty() && ready(q.front())) {
-        start(w, q.front(), false, false);
-        return true;
-      }
-      return false;
-    }
-    DispatchState ds;
-    ds.done = done;
-    ds.started = started;
-    ds.robot_queue.assign(q.begin(), q.end());
-    ds.robot = w;
-    ds.now = t;
-    for (int h : humans) {
-      ds.human_tasks.push_back(run[u(h)].task);
-      ds.human_predicted_end.push_back(expected_end(h));
-    }
-    const DispatchDecision d = dispatch_robot_task(m, reach, ds);
-    if (d.task < 0) return false;
-    start(w, d.task, d.out_of_order, false);
-    out.dispatches += d.out_of_order ? 1 : 0;
+    if (method == Method::greedy || !coord.is_human(w) || oop_decided[u(w)]) return false;
+    oop_decided[u(w)] = 1;
+    if (unif(choice_rng) >= p.out_of_plan_probability) return false;
+    const int i = coord.out_of_plan_candidate(w);
+    if (i < 0) return false;
+    start(w, i, false, true);
+    ++out.out_of_plan;
     return true;
   };
 
   int guard = 0, stuck = 0;
-  while (left > 0 && ++guard < 10000000) {
-    if (replan) {
-      replan = false;
-      do_replan();
-    }
+  while (coord.tasks_left() > 0 && ++guard < 10000000) {
+    if (coord.replan_requested()) do_replan();
     bool changed = true;
-    while (changed && !replan) {
+    while (changed && !coord.replan_requested()) {
       changed = false;
-      for (int w = 0; w < nw && !replan; ++w)
-        if (run[u(w)].task < 0)
-          changed = (method == Method::greedy ? decide_greedy(w) : decide_planned(w)) || changed;
+      for (int w = 0; w < nw && !coord.replan_requested(); ++w)
+        if (coord.running(w).task < 0) changed = decide(w) || changed;
     }
-    if (replan) continue;
+    if (coord.replan_requested()) continue;
     double next_end = kInf;
-    for (const auto& r : run)
-      if (r.task >= 0) next_end = std::min(next_end, r.end);
+    for (int w = 0; w < nw; ++w)
+      if (coord.running(w).task >= 0) next_end = std::min(next_end, truth[u(w)].end);
     if (!std::isfinite(next_end)) {
       // Nothing runs and nobody may start: a queue waits on a task planned for nobody (a
       // person took a robot task out of plan under the static plan). Re-plan the rest.
@@ -336,19 +243,19 @@ CycleMetrics LineSimulation::Impl::run(Method method, std::uint64_t seed) {
       t = next_tick;
       next_tick += p.sample_period;
       for (int h : humans) {
-        Running& r = run[u(h)];
-        if (r.task < 0 || !dtw[u(r.task)]) continue;
-        const double el = t - r.start;
-        const double pause_start = r.active * pause_at[u(r.task)];
-        const double act = el < pause_start ? el : std::max(pause_start, el - pause[u(r.task)]);
-        const Vec3 hand = paths[u(r.task)].at(path_at(r.task, act / r.active)) +
+        const RunningTask& c = coord.running(h);
+        if (c.task < 0 || !coord.has_predictor(c.task)) continue;
+        const Truth& r = truth[u(h)];
+        const double el = t - c.start;
+        const double pause_start = r.active * pause_at[u(c.task)];
+        const double act = el < pause_start ? el : std::max(pause_start, el - pause[u(c.task)]);
+        const Vec3 hand = paths[u(c.task)].at(path_at(c.task, act / r.active)) +
                           Vec3(noise(noise_rng), noise(noise_rng), noise(noise_rng));
-        OeDtwEstimate e;
-        if (dtw[u(r.task)]->update(hand, el, e) == Status::ok) r.predicted_end = t + e.remaining;
-        const double frac = el / (r.end - r.start);
+        coord.hand_sample(h, hand, t);
+        const double frac = el / (r.end - c.start);
         if (frac >= 0.2 && frac <= 0.8) {
-          out.prediction_abs_error_sum += std::abs(r.predicted_end - r.end);
-          out.nominal_abs_error_sum += std::abs(r.start + r.nominal - r.end);
+          out.prediction_abs_error_sum += std::abs(c.predicted_end - r.end);
+          out.nominal_abs_error_sum += std::abs(c.start + c.nominal - r.end);
           ++out.prediction_samples;
         }
       }
@@ -356,35 +263,23 @@ CycleMetrics LineSimulation::Impl::run(Method method, std::uint64_t seed) {
     }
     t = next_end;
     for (int w = 0; w < nw; ++w) {
-      Running& r = run[u(w)];
-      if (r.task < 0 || r.end > t + kEps) continue;
-      busy[u(w)] += r.end - r.start;
-      const int i = r.task;
-      r.task = -1;
+      const Truth& r = truth[u(w)];
+      if (coord.running(w).task < 0 || r.end > t + kEps) continue;
+      busy[u(w)] += r.end - coord.running(w).start;
       if (r.fails) {
         ++out.robot_failures;
-        ++failures[u(i)];
-        started[u(i)] = 0;
-        queue[u(w)].push_front(i);
-        bool someone_else = false;
-        for (int v = 0; v < nw; ++v) someone_else = someone_else || (v != w && m.can_do(i, v));
-        if (method == Method::two_layer && failures[u(i)] >= p.max_robot_failures && someone_else &&
-            !forbidden[u(i * nw + w)]) {
-          forbidden[u(i * nw + w)] = 1;
-          replan = true;
-        }
+        coord.task_failed(w, t);  // two_layer: may request a re-plan
       } else {
-        done[u(i)] = 1;
-        --left;
+        coord.task_finished(w, t);
       }
     }
   }
-  out.completed = left == 0;
+  out.completed = coord.tasks_left() == 0;
   out.cycle_time = t;
-  for (int w = 0; w < nw; ++w) (is_human(w) ? out.human_idle : out.robot_idle) += t - busy[u(w)];
+  for (int w = 0; w < nw; ++w)
+    (coord.is_human(w) ? out.human_idle : out.robot_idle) += t - busy[u(w)];
   return out;
 }
-
 std::vector<MethodSummary> compare_methods(LineSimulation& sim, int cycles,
                                            std::uint64_t first_seed,
                                            const std::function<void(int, int)>& progress) {

@@ -12,6 +12,10 @@
 ///                person does a robot task or a robot fails a task max_robot_failures times;
 ///   greedy       an online list scheduler without a plan: a free worker takes the ready task
 ///                with the longest tail if nobody else would finish it sooner.
+/// The decisions of all three are a Coordinator's (coordinator.hpp), driven here by the events
+/// of the simulated cycle; the simulation keeps what the people and robots really do (true
+/// durations, pauses, failures, hand paths, the choice to take a task out of plan) and calls
+/// layer 1 synchronously when the coordinator requests a re-plan.
 ///
 /// Simulated time only (no clocks); everything is seeded.
 
@@ -20,13 +24,9 @@
 #include <memory>
 #include <vector>
 
-#include "tandem/scheduling/dispatcher.hpp"
-#include "tandem/scheduling/oe_dtw.hpp"
+#include "tandem/scheduling/coordinator.hpp"
 
 namespace tandem::scheduling {
-
-enum class Method { static_plan, two_layer, greedy };
-const char* to_string(Method m) noexcept;
 
 struct LineSimParams {
   double human_sigma = 0.25;                ///< log-normal sigma of a task's duration factor
