@@ -26,7 +26,11 @@ const char* to_string(Method m) noexcept {
 
 Coordinator::Coordinator(const TaskModel& m, std::vector<std::unique_ptr<OeDtw>> predictors,
                          const CoordinatorParams& p)
-    : m_(m), p_(p), n_(m.task_count()), nw_(m.worker_count()), predictors_(std::move(predictors)),
+    : m_(m),
+      p_(p),
+      n_(m.task_count()),
+      nw_(m.worker_count()),
+      predictors_(std::move(predictors)),
       method_(p.method) {
   if (p_.max_robot_failures < 1)
     throw ConfigError("CoordinatorParams", "max_robot_failures",
@@ -74,7 +78,8 @@ void Coordinator::begin_cycle(const Schedule& plan, Method method, double now) {
   for (auto& q : queue_) q.clear();
   if (method != Method::greedy) {
     if (plan.by_worker.size() != idx(nw_))
-      throw ConfigError("Coordinator", "plan", fmt::format("{} worker lists", plan.by_worker.size()),
+      throw ConfigError("Coordinator", "plan",
+                        fmt::format("{} worker lists", plan.by_worker.size()),
                         fmt::format("one per worker ({})", nw_));
     set_queues(plan);
   }
@@ -93,8 +98,8 @@ bool Coordinator::ready(int i) const noexcept {
 double Coordinator::expected_end(int w, double now) const noexcept {
   const RunningTask& r = run_[idx(w)];
   if (r.task < 0) return now;
-  return std::max(now, method_ == Method::two_layer && is_human(w) ? r.predicted_end
-                                                                   : r.start + r.nominal);
+  return std::max(
+      now, method_ == Method::two_layer && is_human(w) ? r.predicted_end : r.start + r.nominal);
 }
 
 void Coordinator::remove_from_queues(int i) noexcept {
@@ -102,11 +107,13 @@ void Coordinator::remove_from_queues(int i) noexcept {
 }
 
 void Coordinator::set_queues(const Schedule& s) noexcept {
-  // Capacity n per queue: a plan lists each task at most once.
+  // Capacity n per queue: a plan lists each task at most once. A task that started while layer
+  // 1 was planning (live callers) is no longer the plan's to place.
   for (int w = 0; w < nw_; ++w) {
     auto& q = queue_[idx(w)];
     q.clear();
-    for (const auto& e : s.by_worker[idx(w)]) q.push_back(e.task);
+    for (const auto& e : s.by_worker[idx(w)])
+      if (!started_[idx(e.task)]) q.push_back(e.task);
   }
 }
 

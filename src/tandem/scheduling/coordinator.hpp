@@ -4,21 +4,22 @@
 /// state of every task and worker, and an OE-DTW predictor per task a person can do.
 ///
 /// Inputs (each with the current time `now`, s, never decreasing):
-///   task_started / task_finished / task_failed    what a worker did;
-///   out_of_plan                                   a person started a task planned for someone else;
-///   person_left                                   a person left the line (running task back to pending);
-///   hand_sample                                   hand tracker sample of a person's running task.
+///   task_started, task_finished, task_failed: what a worker did;
+///   out_of_plan: a person started a task planned for someone else;
+///   person_left: a person left the line (the running task is pending again);
+///   hand_sample: a hand tracker sample of a person's running task (OE-DTW input).
 /// Outputs:
-///   next_dispatch(w)       for an idle worker: the task it should start now (or none);
-///   running(w).predicted_end, expected_end(w)     OE-DTW's predicted end of a running human task;
-///   replan_requested() + replan_context()         the PlanContext for layer 1, whose answer goes
-///                                                 back through apply_plan().
+///   next_dispatch(w): for an idle worker, the task it should start now (or none);
+///   running(w).predicted_end, expected_end(w): OE-DTW's predicted end of a running human task;
+///   replan_requested(), replan_context(): the PlanContext for layer 1, whose answer goes back
+///   through apply_plan().
 /// Layer 1 is not called here: LineSimulation calls it synchronously; a live caller runs it on
 /// a worker lane, e.g. replan_schedule(m, replan_context(now), plan_in_force, {budget})
 /// (replan.hpp, returns within a wall-time budget), keeps dispatching from the plan in force
-/// meanwhile, and calls apply_plan() with the answer (tasks that started in between are skipped
-/// by next_dispatch, being no longer ready). LineSimulation keeps the MILP service without a time
-/// budget so that its runs stay reproducible per seed.
+/// meanwhile, and calls apply_plan() with the answer (tasks that started in between are left out
+/// of the new queues; a new request made meanwhile, replan_requested(), is served next).
+/// LineSimulation keeps the MILP service with a node limit, not a wall-time budget, so that its
+/// runs stay reproducible per seed.
 ///
 /// Methods (as in LineSimulation): static_plan follows the plan and never re-plans by itself;
 /// two_layer uses OE-DTW's predictions, dispatches parallel robot tasks (dispatch_robot_task)
@@ -107,8 +108,9 @@ class Coordinator {
   /// of the running tasks they depend on; workers ready at their expected end; the forbidden
   /// assignments. Clears the request. Valid until the next call.
   const PlanContext& replan_context(double now);
-  /// Layer 1's answer: each worker's queue becomes its list in `s` (counted as a re-plan either
-  /// way). False, queues unchanged, when `s` is infeasible or has not one list per worker.
+  /// Layer 1's answer: each worker's queue becomes its list in `s` without the tasks started
+  /// since (counted as a re-plan either way). False, queues unchanged, when `s` is infeasible or
+  /// has not one list per worker.
   bool apply_plan(const Schedule& s);
 
   // --- state ------------------------------------------------------------------------------
@@ -141,12 +143,12 @@ class Coordinator {
   std::vector<int> humans_, robots_;
   Method method_ = Method::two_layer;
   // State of the cycle.
-  std::vector<RunningTask> run_;            // per worker
-  std::vector<char> done_, started_;        // per task
-  std::vector<char> forbidden_;             // [task * workers + worker]
-  std::vector<char> present_;               // per worker
-  std::vector<int> failures_;               // per task
-  std::vector<std::vector<int>> queue_;     // per worker, capacity n
+  std::vector<RunningTask> run_;         // per worker
+  std::vector<char> done_, started_;     // per task
+  std::vector<char> forbidden_;          // [task * workers + worker]
+  std::vector<char> present_;            // per worker
+  std::vector<int> failures_;            // per task
+  std::vector<std::vector<int>> queue_;  // per worker, capacity n
   bool replan_ = false;
   int left_ = 0, replans_ = 0;
   // Scratch, sized at construction.

@@ -43,7 +43,8 @@ std::vector<HandPath> make_paths(const TaskModel& m) {
   for (int i = 0; i < m.task_count(); ++i) {
     HandPath hp;
     const int reaches = 3 + i % 4;
-    for (int k = 0; k <= reaches; ++k) hp.points.emplace_back(box(rng), box(rng), 0.2 + box(rng) / 3);
+    for (int k = 0; k <= reaches; ++k)
+      hp.points.emplace_back(box(rng), box(rng), 0.2 + box(rng) / 3);
     paths.push_back(hp);
   }
   return paths;

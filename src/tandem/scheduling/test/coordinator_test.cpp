@@ -175,6 +175,22 @@ TEST(Coordinator, OutOfPlanTaskRequestsAReplanAndLeavesTheRobotQueue) {
   EXPECT_DOUBLE_EQ(ctx.worker_ready[1], 1.0);
 }
 
+TEST(Coordinator, APlanThatArrivesLateLeavesOutTheTasksStartedMeanwhile) {
+  // Live, layer 1 plans on a worker lane while the line goes on: r0 starts on the robot after
+  // the context was taken; the answer still lists it and must not block the robot's queue.
+  const TaskModel m = shared_task_model(true);
+  Coordinator c(m, {});
+  const Schedule plan = plan_of(m, {{}, {0, 1}});
+  c.begin_cycle(plan, Method::two_layer);
+  const PlanContext ctx = c.replan_context(0.0);
+  EXPECT_EQ(ctx.pending, (std::vector<char>{1, 1}));
+  c.task_started(1, 0, 0.0);
+  ASSERT_TRUE(c.apply_plan(plan));
+  EXPECT_EQ(c.queue(1), std::vector<int>{1});
+  c.task_finished(1, 5.0);
+  EXPECT_EQ(c.next_dispatch(1, 5.0).task, 1);
+}
+
 TEST(Coordinator, PersonLeavingMidTaskRequestsAReplanWithoutThem) {
   TaskModel m;
   m.workers = {{"ann", WorkerKind::human}, {"bob", WorkerKind::human}, {"rob", WorkerKind::robot}};
@@ -222,7 +238,8 @@ TEST(Coordinator, GreedyLeavesATaskToAWorkerThatFinishesItSooner) {
   EXPECT_EQ(c.next_dispatch(1, 0.0).task, 0);
   c.task_started(1, 1, 0.0);  // the robot does t1 instead: it ends t0 at 7 s, the person at 10 s
   EXPECT_EQ(c.next_dispatch(0, 0.0).task, -1);
-  EXPECT_EQ(c.next_dispatch(0, 5.0).task, -1);  // at 5 s: the person would end at 15 s, the robot at 9 s
+  EXPECT_EQ(c.next_dispatch(0, 5.0).task,
+            -1);  // at 5 s: the person would end at 15 s, the robot at 9 s
   c.task_finished(1, 3.0);
   c.task_started(1, 0, 3.0);  // t0 on the robot: nothing left for the person
   EXPECT_EQ(c.next_dispatch(0, 3.0).task, -1);

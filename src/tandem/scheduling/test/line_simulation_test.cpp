@@ -174,8 +174,9 @@ TEST(LineSimulation, OeDtwUnderUniformAndVaryingPaceWithinATask) {
 // Figures of cycles run by the code before layer 2 was extracted into Coordinator (commit
 // 88adb3c), printed as hexadecimal floats: the extraction must give the same bits. Counterweight
 // line with many failures and out-of-plan tasks, then with pace varying within tasks and
-// pauses; elevator panel with the defaults; three methods, seeds 1-3. On a difference the test prints the rows to compare (or, after an
-// intended change of the simulation, to paste here with the reason).
+// pauses; elevator panel with the defaults; three methods, seeds 1-3. On a difference the test
+// prints the rows to compare (or, after an intended change of the simulation, to paste here with
+// the reason).
 struct StoredCycle {
   int setting, method;
   std::uint64_t seed;
@@ -197,6 +198,7 @@ std::uint64_t trace_hash(const std::vector<ExecutedTask>& trace) {
   }
   return h;
 }
+// clang-format off
 const std::vector<StoredCycle> kStoredCycles = {
     {0, 0, 1, 0x1.47c6acf3e73d6p+6, 0x1.6f8d59e7ce7acp+5, 0x1.66483af490fc8p+4, 0x1.897bad3699b01p+10, 0x1.85ae12e8be8a4p+11, 0, 0, 0, 3, 357, 12, 0x20db43572a02d8ed},
     {0, 0, 2, 0x1.193502c392b14p+6, 0x1.d3502c392b138p+2, 0x1.12a97a4fa1313p+5, 0x1.a118422eb194cp+5, 0x1.246406ce919e2p+8, 0, 0, 3, 2, 216, 15, 0x954a9fc87dbe6c95},
@@ -226,12 +228,13 @@ const std::vector<StoredCycle> kStoredCycles = {
     {2, 2, 2, 0x1.22bfa25db7b45p+8, 0x1.a6fe8976ded14p+6, 0x1.1e85239ef3bp+5, 0x1.30edc940296bbp+12, 0x1.4708b85f140a7p+13, 0, 0, 1, 0, 1532, 29, 0x6b6acdbd747c3a9d},
     {2, 2, 3, 0x1.f39f703cd622ap+7, 0x1.767dc0f3588a8p+5, 0x1.f9d7ac264a964p+5, 0x1.b818589f297c6p+8, 0x1.07999873aca3fp+12, 0, 0, 2, 0, 1118, 30, 0xcf66539c5abce24d},
 };
+// clang-format on
 
 TEST(LineSimulation, SameCyclesAsBeforeTheCoordinatorExtraction) {
   const TaskModel cw = counterweight();
   // The elevator panel: layer 2 dispatches there (none in the counterweight settings).
-  const TaskModel ep = load_task_model(std::string(TANDEM_DATA_DIR) +
-                                       "/scenarios/tasks/elevator-panel.yaml");
+  const TaskModel ep =
+      load_task_model(std::string(TANDEM_DATA_DIR) + "/scenarios/tasks/elevator-panel.yaml");
   MilpParams mp;
   mp.max_nodes = 200;  // as the scheduling runner's re-plans
   MilpPlannerService layer1(mp);
@@ -248,15 +251,26 @@ TEST(LineSimulation, SameCyclesAsBeforeTheCoordinatorExtraction) {
     for (int me = 0; me < 3; ++me)
       for (std::uint64_t seed = 1; seed <= 3; ++seed, ++k) {
         const CycleMetrics c = sim.run_cycle(static_cast<Method>(me), seed);
-        const StoredCycle now{st, me, seed, c.cycle_time, c.robot_idle, c.human_idle,
-                              c.prediction_abs_error_sum, c.nominal_abs_error_sum, c.replans,
-                              c.dispatches, c.robot_failures, c.out_of_plan, c.prediction_samples,
-                              static_cast<int>(c.executed.size()), trace_hash(c.executed)};
-        rows += fmt::format("    {{{}, {}, {}, {:a}, {:a}, {:a}, {:a}, {:a}, {}, {}, {}, {}, {}, {}, {:#x}}},\n",
-                            st, me, seed, now.cycle_time, now.robot_idle, now.human_idle,
-                            now.prediction_error, now.nominal_error, now.replans, now.dispatches,
-                            now.robot_failures, now.out_of_plan, now.prediction_samples,
-                            now.executed, now.trace_fnv);
+        const StoredCycle now{st,
+                              me,
+                              seed,
+                              c.cycle_time,
+                              c.robot_idle,
+                              c.human_idle,
+                              c.prediction_abs_error_sum,
+                              c.nominal_abs_error_sum,
+                              c.replans,
+                              c.dispatches,
+                              c.robot_failures,
+                              c.out_of_plan,
+                              c.prediction_samples,
+                              static_cast<int>(c.executed.size()),
+                              trace_hash(c.executed)};
+        rows += fmt::format(
+            "    {{{}, {}, {}, {:a}, {:a}, {:a}, {:a}, {:a}, {}, {}, {}, {}, {}, {}, {:#x}}},\n",
+            st, me, seed, now.cycle_time, now.robot_idle, now.human_idle, now.prediction_error,
+            now.nominal_error, now.replans, now.dispatches, now.robot_failures, now.out_of_plan,
+            now.prediction_samples, now.executed, now.trace_fnv);
         if (static_cast<std::size_t>(k) >= kStoredCycles.size()) {
           ++differ;
           continue;
