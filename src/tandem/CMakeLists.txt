@@ -102,10 +102,16 @@ foreach(golden ${TANDEM_GOLDEN_SUMMARIES})
     set(test_name golden.${name})
     set(labels golden)
   endif()
+  # A stored cycles.csv next to the summary (scheduling runs) is compared too.
+  set(golden_csv "")
+  if(EXISTS ${PROJECT_SOURCE_DIR}/tests/golden/${name}.cycles.csv)
+    set(golden_csv ${PROJECT_SOURCE_DIR}/tests/golden/${name}.cycles.csv)
+  endif()
   add_test(NAME ${test_name}
            COMMAND ${CMAKE_COMMAND} -DTANDEM=$<TARGET_FILE:tandem>
                    -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/${stem}.yaml -DSEED=${seed}
                    -DGOLDEN=${golden} -DOUT=${PROJECT_BINARY_DIR}/golden-runs -DEXPECT_PASS=${full}
+                   -DGOLDEN_CSV=${golden_csv}
                    -P ${PROJECT_SOURCE_DIR}/tests/golden/compare.cmake)
   set_tests_properties(${test_name} PROPERTIES LABELS "${labels}" TIMEOUT 900)
 endforeach()

@@ -2,7 +2,9 @@
 # summary.json with the stored pre-port one, line by line as nlohmann::json prints it (keys
 # sorted, numbers as printed: the run is deterministic, so equal means bit-identical). Lines of
 # the fields that depend on the wall clock or the run folder are left out on both sides.
-#   cmake -DTANDEM=<binary> -DSCENARIO=<yaml> -DSEED=<n> -DGOLDEN=<json> -DOUT=<dir> [-DEXPECT_PASS=1] -P compare.cmake
+#   cmake -DTANDEM=<binary> -DSCENARIO=<yaml> -DSEED=<n> -DGOLDEN=<json> -DOUT=<dir> [-DEXPECT_PASS=1]
+#         [-DGOLDEN_CSV=<csv>] -P compare.cmake
+# GOLDEN_CSV: the run's cycles.csv (scheduling runs) must equal that file byte for byte too.
 # EXPECT_PASS=1 also requires exit 0 (the scenario's own checks passed): the "full" runs of the
 # shipped safety scenarios are their seed-1 golden runs, so CI runs each of them once.
 cmake_minimum_required(VERSION 3.20)
@@ -26,7 +28,8 @@ if(json_error)
   message(FATAL_ERROR "no run_folder in the output of tandem run: ${json_error}\n${stdout}")
 endif()
 
-set(wall_clock_keys "\"wall_time_s\"" "\"real_time_factor\"" "\"run_folder\"")
+# plan_solve_time_s: the scheduling runner's wall time of the layer-1 solve.
+set(wall_clock_keys "\"wall_time_s\"" "\"real_time_factor\"" "\"run_folder\"" "\"plan_solve_time_s\"")
 function(read_summary path out_var)
   # Characters CMake lists treat specially (';' separates, brackets group) are masked first.
   file(READ ${path} text)
@@ -78,5 +81,13 @@ if(NOT expected STREQUAL actual)
   string(REPLACE "<rbracket>" "]" diff "${diff}")
   message(FATAL_ERROR "summary of ${SCENARIO} seed ${SEED} differs from ${GOLDEN}:${diff}\n"
                       "(run folder: ${folder})")
+endif()
+if(GOLDEN_CSV)
+  file(READ ${GOLDEN_CSV} expected_csv)
+  file(READ ${folder}/cycles.csv actual_csv)
+  if(NOT expected_csv STREQUAL actual_csv)
+    message(FATAL_ERROR "cycles.csv of ${SCENARIO} seed ${SEED} differs from ${GOLDEN_CSV}\n"
+                        "(run folder: ${folder}; compare with: diff ${GOLDEN_CSV} ${folder}/cycles.csv)")
+  endif()
 endif()
 message(STATUS "summary of ${SCENARIO} seed ${SEED} matches ${GOLDEN}")
