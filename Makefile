@@ -9,7 +9,7 @@ CMAKE_FLAGS ?=
 all: build
 
 deps:
-	@bash scripts/install-deps.sh
+	@bash scripts/install-deps.sh $(BUILD_DIR)
 
 $(BUILD_DIR)/CMakeCache.txt: | deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
@@ -53,7 +53,7 @@ test-sanitize: $(SANITIZE_DIR)/CMakeCache.txt
 	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_FLAGS)
 
 test-sanitize-ci:
-	$(MAKE) test-sanitize SANITIZE_TARGETS="$(SANITIZE_CI_TARGETS)" SANITIZE_CTEST_FLAGS="-LE 'app|full|golden' -E _NOT_BUILT"
+	$(MAKE) test-sanitize SANITIZE_TARGETS="$(SANITIZE_CI_TARGETS)" SANITIZE_CTEST_FLAGS="-LE 'app|full|golden|node' -E _NOT_BUILT"
 
 bench: build
 	./$(BUILD_DIR)/bench/tandem_bench $(BENCH_FLAGS)

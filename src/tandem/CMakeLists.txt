@@ -115,3 +115,18 @@ foreach(golden ${TANDEM_GOLDEN_SUMMARIES})
                    -P ${PROJECT_SOURCE_DIR}/tests/golden/compare.cmake)
   set_tests_properties(${test_name} PROPERTIES LABELS "${labels}" TIMEOUT 900)
 endforeach()
+
+# Node tests (web/test/*.test.cjs): our MCAP logs, Foxglove WebSocket server and page checked with
+# the ecosystem's own libraries (npm packages installed into build/npm by scripts/install-deps.sh).
+# CommonJS, so NODE_PATH finds the packages. ctest label "node"; they run the real binary
+# (TANDEM_BINARY) and write what they produce under build/node-out.
+find_program(TANDEM_NODE node REQUIRED)
+file(GLOB TANDEM_NODE_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/test/*.test.cjs)
+foreach(test_file ${TANDEM_NODE_TESTS})
+  get_filename_component(test_stem ${test_file} NAME)
+  string(REGEX REPLACE "\\.test\\.cjs$" "" test_stem ${test_stem})
+  add_test(NAME node.${test_stem} COMMAND ${TANDEM_NODE} --test ${test_file}
+           WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  set_tests_properties(node.${test_stem} PROPERTIES LABELS node TIMEOUT 300
+    ENVIRONMENT "NODE_PATH=${PROJECT_BINARY_DIR}/npm/node_modules;TANDEM_BINARY=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_NODE_OUT=${PROJECT_BINARY_DIR}/node-out")
+endforeach()
