@@ -24,4 +24,14 @@ struct LogMessage {
   std::string data;                  ///< the encoded message (UTF-8 JSON for "json")
 };
 
+/// Where a run's channels go: the MCAP writer (run.mcap), the live server, or both (a tee).
+/// Not real-time: called from the writer side (after the run, or a non-RT thread fed by the
+/// recorder tap). A live sink must not block its caller (a slow client drops messages).
+class LogSink {
+ public:
+  virtual ~LogSink() = default;
+  virtual void add_channel(const LogChannel& channel) = 0;  ///< before its first message
+  virtual void write(const LogMessage& message) = 0;
+};
+
 }  // namespace tandem::runtime
