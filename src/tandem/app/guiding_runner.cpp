@@ -132,7 +132,9 @@ class GuidingProgram : public runtime::Stage {
       }
     }
     // Done: the task clock has run out and the handle has reached the last intent point.
-    if (!done_ && task_.paced() && tau_ >= task_.duration() && lag < 2 * task_.params().pacing_lag) {
+    // A tripped interlock latches (the robot holds until acknowledged): the task is not done.
+    if (!done_ && first_trip_.empty() && task_.paced() && tau_ >= task_.duration() &&
+        lag < 2 * task_.params().pacing_lag) {
       done_ = true;
       run_.metrics.completed = true;
       run_.metrics.completion_time = t - task_.params().start_time;
@@ -172,8 +174,8 @@ class GuidingProgram : public runtime::Stage {
   void finish(double sim_time, const runtime::EventLog& events) {
     auto& m = run_.metrics;
     if (!first_trip_.empty()) m.first_trip = std::string(first_trip_);
-    if (!task_.paced()) {
-      m.completed = true;
+    if (!task_.paced()) {  // push: the run's length; done when pushed to the end without a trip
+      m.completed = first_trip_.empty();
       m.completion_time = sim_time - task_.params().start_time;
     }
     m.zero_crossings = 0;
@@ -261,7 +263,7 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
   }
   r.metrics = {
       {"completion_time_s", "task completion time", m.completion_time, "s"},
-      {"completed", "task completed (1) or timed out (0)", m.completed ? 1.0 : 0.0, ""},
+      {"completed", "task completed without an interlock trip (1) or not (0)", m.completed ? 1.0 : 0.0, ""},
       {"velocity_zero_crossings", "velocity zero crossings (5 mm/s band)", static_cast<double>(m.zero_crossings), ""},
       {"force_rms", "contact force RMS", m.force_rms, "N"},
       {"tracking_error_rms_mm", "laser dot to drawn path, RMS", 1e3 * m.tracking_error_rms, "mm"},

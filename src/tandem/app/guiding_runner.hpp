@@ -16,7 +16,7 @@ namespace tandem::app {
 /// Per-run measures (thesis sec. 3.5.1-3.5.3).
 struct GuidingMetrics {
   double completion_time = 0;    ///< s from the hand starting to move to the task done (push: run length)
-  bool completed = false;
+  bool completed = false;        ///< the task ended (push: the run did) and no interlock tripped
   int zero_crossings = 0;        ///< of the TCP Cartesian velocity components that move (5 mm/s band)
   double force_rms = 0;          ///< N, contact-force estimate while the task runs
   double tracking_error_rms = 0; ///< m, laser_tracking: dot on the sphere to the drawn path (else 0)

@@ -126,6 +126,21 @@ TEST(GuidingRunner, ShippedBrushingCompletesWithoutFaultOnSeedsOneToThree) {
   }
 }
 
+// A tripped interlock latches and the robot holds: the run is not "completed" (issue 15: the
+// push task, which has no end of its own, used to report completed whatever happened). The
+// operator pushes with ~10-20 N; a 5 N force limit trips at the first push. The whole scenario
+// (12 s): the shortened push_scenario() ends before the task does.
+TEST(GuidingRunner, AnInterlockTripIsNotACompletedTask) {
+  Scenario s = load_scenario(std::filesystem::path(TANDEM_DATA_DIR) / "scenarios/oscillation-push.yaml");
+  const GuidingRun plain = simulate_guiding(s);
+  EXPECT_TRUE(plain.metrics.completed) << plain.metrics.first_trip << " " << plain.metrics.first_faults;
+  s.guiding.controller.interlocks.max_contact_force = 5.0;
+  const GuidingRun run = simulate_guiding(s);
+  EXPECT_EQ(run.metrics.first_trip, "max_force");
+  EXPECT_GT(run.metrics.fault_events, 0);
+  EXPECT_FALSE(run.metrics.completed);
+}
+
 TEST(GuidingRunner, BaselinesAlsoStopTheOscillationOnTheSameOperator) {
   for (const char* method : {"vibration_index", "fft_index"}) {
     const GuidingRun run = simulate_guiding(push_scenario(method));
