@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace tandem::app {
 namespace {
 
@@ -148,6 +150,22 @@ TEST(GuidingRunner, BaselinesAlsoStopTheOscillationOnTheSameOperator) {
     EXPECT_GT(run.metrics.passivity_tolerance, 0.0) << method;  // computed (reported, not required: no tank)
     for (const auto& e : run.metrics.episodes) EXPECT_LT(e.end - e.onset, 0.5) << method << " at " << e.onset;
   }
+}
+
+// The unpaid-draw check can fail (issue 15: "T ≥ δ" is the tank's clamp and proves nothing).
+// Algorithm 1 sizes its steps so the tank cannot be emptied, so on the shipped scenarios every
+// draw is paid; what can go unpaid is a sync (the joint limiter cut the admittance's motion and
+// the tank pays the velocity change). The fixed-parameter push drives the limiter (see
+// FixedParametersOscillate...); a tank of 1 µJ above δ cannot pay those.
+TEST(GuidingRunner, ATankTooSmallForTheSyncsFailsTheUnpaidDrawCheck) {
+  Scenario s = push_scenario("passive");
+  auto& tank = s.guiding.controller.stability.adaptation.tank;
+  tank.max_energy = tank.min_energy + 1e-6;
+  tank.initial_state = std::sqrt(2.0 * (tank.min_energy + 0.5e-6));
+  const GuidingRun run = simulate_guiding(s);
+  EXPECT_GT(run.metrics.follow_limited_periods, 0);
+  EXPECT_GT(run.metrics.limited_draws, 0);  // measured 1224 of 2701 limited periods
+  EXPECT_EQ(run.metrics.book_errors, 0);  // a limited draw takes only what is there
 }
 
 }  // namespace
