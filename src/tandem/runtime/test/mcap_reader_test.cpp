@@ -10,16 +10,6 @@
 namespace tandem::runtime {
 namespace {
 
-std::string bytes_of(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-void put(const std::filesystem::path& p, const std::string& bytes) {
-  std::ofstream out(p, std::ios::binary | std::ios::trunc);
-  out << bytes;
-}
-
 TEST(McapReader, RoundTripOfChannelsSchemasMessagesAndMetadata) {
   const auto path = test_files::temp("round.mcap");
   mcap_test::write_log(path, 1000, 4096);
@@ -94,10 +84,10 @@ TEST(McapReader, MessagesWrittenOutOfOrderComeBackInTimeOrder) {
 TEST(McapReader, RefusesTruncatedFiles) {
   const auto path = test_files::temp("full.mcap");
   mcap_test::write_log(path, 500, 2048);
-  const std::string f = bytes_of(path);
+  const std::string f = mcap_test::bytes_of(path);
   const auto cut = test_files::temp("cut.mcap");
   for (std::size_t keep : {std::size_t{0}, std::size_t{7}, std::size_t{40}, f.size() / 2, f.size() - 1}) {
-    put(cut, f.substr(0, keep));
+    mcap_test::put(cut, f.substr(0, keep));
     try {
       McapReader r(cut);
       ADD_FAILURE() << "a file cut to " << keep << " bytes was accepted";
@@ -110,19 +100,19 @@ TEST(McapReader, RefusesTruncatedFiles) {
 TEST(McapReader, RefusesCorruptSummaryAndChunks) {
   const auto path = test_files::temp("good.mcap");
   mcap_test::write_log(path, 500, 2048);
-  const std::string f = bytes_of(path);
+  const std::string f = mcap_test::bytes_of(path);
   const auto bad = test_files::temp("bad.mcap");
   // A flipped byte in the summary: the summary CRC fails at open.
   std::string s = f;
   s[s.size() - 8 - 29 - 40] ^= 0x01;
-  put(bad, s);
+  mcap_test::put(bad, s);
   EXPECT_THROW(McapReader{bad}, std::runtime_error);
   // A flipped byte inside a message: open succeeds, reading that chunk fails its CRC.
   const std::size_t in_message = f.find(mcap_test::body(250));
   ASSERT_NE(in_message, std::string::npos);
   std::string c = f;
   c[in_message + 2] ^= 0x01;
-  put(bad, c);
+  mcap_test::put(bad, c);
   const McapReader r(bad);
   try {
     r.messages();
@@ -131,7 +121,7 @@ TEST(McapReader, RefusesCorruptSummaryAndChunks) {
     EXPECT_NE(std::string(e.what()).find("CRC"), std::string::npos) << e.what();
   }
   // Not an MCAP file at all.
-  put(bad, std::string(200, 'x'));
+  mcap_test::put(bad, std::string(200, 'x'));
   EXPECT_THROW(McapReader{bad}, std::runtime_error);
 }
 

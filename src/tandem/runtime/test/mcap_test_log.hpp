@@ -2,6 +2,8 @@
 /// A small log for the MCAP writer and reader tests: two channels on two schemas and one on a
 /// shared schema, messages every 10 ms with their index in the text.
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "tandem/runtime/mcap_writer.hpp"
@@ -29,6 +31,16 @@ inline void write_log(const std::filesystem::path& path, std::size_t n, std::siz
   for (std::size_t i = 0; i < n; ++i)
     w.write(LogMessage{static_cast<std::uint16_t>(1 + i % 3), i * 10'000'000ull, body(i)});
   w.close();
+}
+
+inline std::string bytes_of(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+inline void put(const std::filesystem::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << bytes;
 }
 
 }  // namespace tandem::runtime::mcap_test

@@ -12,11 +12,6 @@
 namespace tandem::runtime {
 namespace {
 
-std::string bytes_of(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 std::uint64_t u64_at(const std::string& s, std::size_t at) {
   std::uint64_t v = 0;
   for (int i = 7; i >= 0; --i) v = (v << 8) | static_cast<unsigned char>(s[at + static_cast<std::size_t>(i)]);
@@ -30,7 +25,7 @@ std::uint32_t u32_at(const std::string& s, std::size_t at) {
 TEST(McapWriter, MagicHeaderAndFooterBytes) {
   const auto path = test_files::temp("known.mcap");
   mcap_test::write_log(path, 10, 1 << 20);
-  const std::string f = bytes_of(path);
+  const std::string f = mcap_test::bytes_of(path);
   const std::string magic("\x89MCAP0\r\n", 8);
   ASSERT_GT(f.size(), 100u);
   EXPECT_EQ(f.substr(0, 8), magic);
@@ -67,7 +62,7 @@ TEST(McapWriter, MagicHeaderAndFooterBytes) {
 TEST(McapWriter, ChunkCarriesTheCrcOfItsRecords) {
   const auto path = test_files::temp("chunk.mcap");
   mcap_test::write_log(path, 3, 1 << 20);
-  const std::string f = bytes_of(path);
+  const std::string f = mcap_test::bytes_of(path);
   // The first chunk follows the Schema/Channel/Metadata records: find opcode 6 by walking records.
   std::size_t at = 8;
   while (at < f.size() && f[at] != '\x06') at += 9 + u64_at(f, at + 1);
