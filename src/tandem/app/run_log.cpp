@@ -1,0 +1,79 @@
+#include "tandem/app/run_log.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "tandem/runtime/mcap_writer.hpp"
+
+namespace tandem::app {
+
+void RunLog::add_channel(const runtime::LogChannel& channel) {
+  for (const auto& c : channels_)
+    if (c.id == channel.id) return;
+  channels_.push_back(channel);
+}
+
+bool RunLog::has_channel(Topic topic) const {
+  const auto id = static_cast<std::uint16_t>(topic);
+  return std::any_of(channels_.begin(), channels_.end(), [&](const auto& c) { return c.id == id; });
+}
+
+void RunLog::add(Topic topic, double t_s, const nlohmann::json& message) {
+  if (!has_channel(topic))
+    throw std::logic_error(fmt::format("RunLog: a message on channel {} before the channel", static_cast<int>(topic)));
+  messages_.push_back({static_cast<std::uint16_t>(topic), log_time_ns(t_s), message.dump()});
+}
+
+void RunLog::add_events(const runtime::EventLog& events) {
+  add_channel(log_channel(Topic::events));
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const runtime::Event& e = events[i];
+    std::string text = e.detail;
+    if (e.value != 0.0) text += fmt::format("{}{}", text.empty() ? "" : " ", e.value);
+    add(Topic::events, e.time, event_message(e.time, e.kind, text));
+  }
+}
+
+void RunLog::add_signals(const runtime::Recorder& signals, const InteractionFields& fields) {
+  const std::vector<std::string>& columns = signals.channels();
+  add_channel(signals_channel(columns));
+  const std::size_t t = signals.channel("t");
+  std::vector<std::pair<std::string, std::size_t>> mapped;
+  for (const auto& [field, column] : fields.columns) mapped.emplace_back(field, signals.channel(column));
+  const bool interaction = !mapped.empty() || !fields.constants.empty();
+  if (interaction) add_channel(log_channel(Topic::interaction));
+  for (std::size_t i = 0; i < signals.rows(); ++i) {
+    const double time = signals.at(i, t);
+    nlohmann::json row = nlohmann::json::object();
+    for (std::size_t c = 0; c < columns.size(); ++c) row[columns[c]] = csv_number(signals.at(i, c));
+    add(Topic::signals, time, row);
+    if (!interaction) continue;
+    nlohmann::json m = {{"t", csv_number(time)}};
+    for (const auto& [field, c] : mapped) m[field] = csv_number(signals.at(i, c));
+    for (const auto& [field, v] : fields.constants) m[field] = csv_number(v);
+    add(Topic::interaction, time, m);
+  }
+}
+
+void RunLog::replay(runtime::LogSink& sink) const {
+  for (const auto& c : channels_) sink.add_channel(c);
+  std::vector<std::size_t> order(messages_.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return messages_[a].log_time_ns < messages_[b].log_time_ns;
+  });
+  for (std::size_t i : order) sink.write(messages_[i]);
+}
+
+std::uint64_t RunLog::write_mcap(const std::filesystem::path& path) const {
+  runtime::McapWriter writer(path);
+  if (!metadata_.empty()) writer.add_metadata("tandem", metadata_);
+  replay(writer);
+  writer.close();
+  return writer.bytes_written();
+}
+
+}  // namespace tandem::app
