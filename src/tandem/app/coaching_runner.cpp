@@ -15,6 +15,7 @@
 #include "tandem/app/sim_run.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/app/timed_error_budget.hpp"
+#include "tandem/app/run_mcap.hpp"
 #include "tandem/core/minimum_jerk_shape.hpp"
 #include "tandem/core/so3.hpp"
 #include "tandem/motion/dmp_obstacle_coupling.hpp"
@@ -755,6 +756,10 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
   write_summary(r);
   run.signals->write_csv(r.folder / "signals.csv");
   run.events.write_csv(r.folder / "events.csv");
+  write_run_mcap(r.folder, s,
+                 {run.signals.get(), &run.events,
+                  {{{"tank_j", "tank_energy"}, {"stiffness", "stiffness_x"}},
+                   {{"tank_min_j", s.coaching.controller.coaching.stiffness.tank.min_energy}}}});
 
   // Shaded: correcting (phase 1); the rejoining phases are in the phase trace.
   std::vector<std::pair<double, double>> bands;
@@ -876,7 +881,7 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
     figures.push_back("baseline.svg");
   }
   write_run_report(
-      r, s.description, "Files: signals.csv, events.csv (the controller's faults), config.yaml, summary.json, model.xml.",
+      r, s.description, "Files: signals.csv, events.csv (the controller's faults), run.mcap (Foxglove/Lichtblick), config.yaml, summary.json, model.xml.",
       {{"Coaching",
         "As thesis figs. 4.4-4.9: force, stiffness, braking damper, tank; joined paths; taught and "
         "modified paths; new start and goal; manual correction vs repulsive term.",

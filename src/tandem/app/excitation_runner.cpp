@@ -7,6 +7,7 @@
 
 #include "tandem/app/run_output.hpp"
 #include "tandem/app/sim_run.hpp"
+#include "tandem/app/run_mcap.hpp"
 #include "tandem/interaction/contact_sensing.hpp"
 #include "tandem/runtime/sim_rig.hpp"
 #include "tandem/sim/cell.hpp"
@@ -128,6 +129,7 @@ RunResult run_excitation(const Scenario& s, const RunOptions& o) {
 
   r.folder = start_run_folder(o, s, cell.mjcf());
   rig.events.write_csv(r.folder / "events.csv");
+  write_run_mcap(r.folder, s, {nullptr, &rig.events, {}});  // its samples are identification.csv
   interaction::write_identification_log(r.folder / "identification.csv", program.samples(), period);
   write_summary(r);
   write_run_report(r, s.description + "\n\nTool: " + tool.description,

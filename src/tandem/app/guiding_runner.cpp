@@ -11,6 +11,7 @@
 #include "tandem/app/run_output.hpp"
 #include "tandem/app/sim_run.hpp"
 #include "tandem/app/svg_plot.hpp"
+#include "tandem/app/run_mcap.hpp"
 #include "tandem/interaction/passivity_monitor.hpp"
 #include "tandem/interaction/walkthrough.hpp"
 #include "tandem/runtime/recorder.hpp"
@@ -324,6 +325,10 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
   }
   log.write_csv(r.folder / "signals.csv");
   run.events.write_csv(r.folder / "events.csv");
+  write_run_mcap(r.folder, s,
+                 {&log, &run.events,
+                  {{{"psi", "psi"}, {"tank_j", "tank_energy"}, {"inertia", "inertia"}, {"stiffness", "arm_stiffness"}},
+                   {{"epsilon", s.guiding.controller.stability.index.threshold}}}});
 
   std::vector<std::pair<double, double>> bands;
   for (const auto& e : m.episodes) bands.push_back({e.onset, e.end});
@@ -364,7 +369,7 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
                                {{"drawn path", px, py}, {"laser dot", dx, dy}}, {}}));
     figures.push_back("tracking.svg");
   }
-  write_run_report(r, s.description + "\n\nStability method: " + method, "Files: signals.csv, events.csv (the controller's faults), config.yaml, summary.json.",
+  write_run_report(r, s.description + "\n\nStability method: " + method, "Files: signals.csv, events.csv (the controller's faults), run.mcap (Foxglove/Lichtblick), config.yaml, summary.json.",
                    {{"Stability", "As thesis fig. 3.10: velocity, detection index with its flag, inertia, tank energy (or the baseline's index).", figures}});
   return r;
 }

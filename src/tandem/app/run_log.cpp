@@ -1,6 +1,7 @@
 #include "tandem/app/run_log.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 
@@ -9,6 +10,12 @@
 #include "tandem/runtime/mcap_writer.hpp"
 
 namespace tandem::app {
+
+bool PeriodPicker::take(double t_s) {
+  if (t_s < next_ - 1e-9) return false;  // 1 ns of slack: row times are sums of periods
+  next_ = period_ > 0.0 ? (std::floor(t_s / period_ + 1e-6) + 1.0) * period_ : t_s;
+  return true;
+}
 
 void RunLog::add_channel(const runtime::LogChannel& channel) {
   for (const auto& c : channels_)
@@ -37,7 +44,8 @@ void RunLog::add_events(const runtime::EventLog& events) {
   }
 }
 
-void RunLog::add_signals(const runtime::Recorder& signals, const InteractionFields& fields) {
+void RunLog::add_signals(const runtime::Recorder& signals, const InteractionFields& fields,
+                         double signals_period_s) {
   const std::vector<std::string>& columns = signals.channels();
   add_channel(signals_channel(columns));
   const std::size_t t = signals.channel("t");
@@ -45,11 +53,14 @@ void RunLog::add_signals(const runtime::Recorder& signals, const InteractionFiel
   for (const auto& [field, column] : fields.columns) mapped.emplace_back(field, signals.channel(column));
   const bool interaction = !mapped.empty() || !fields.constants.empty();
   if (interaction) add_channel(log_channel(Topic::interaction));
+  PeriodPicker every(signals_period_s);
   for (std::size_t i = 0; i < signals.rows(); ++i) {
     const double time = signals.at(i, t);
-    nlohmann::json row = nlohmann::json::object();
-    for (std::size_t c = 0; c < columns.size(); ++c) row[columns[c]] = csv_number(signals.at(i, c));
-    add(Topic::signals, time, row);
+    if (every.take(time)) {
+      nlohmann::json row = nlohmann::json::object();
+      for (std::size_t c = 0; c < columns.size(); ++c) row[columns[c]] = csv_number(signals.at(i, c));
+      add(Topic::signals, time, row);
+    }
     if (!interaction) continue;
     nlohmann::json m = {{"t", csv_number(time)}};
     for (const auto& [field, c] : mapped) m[field] = csv_number(signals.at(i, c));

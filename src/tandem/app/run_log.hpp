@@ -28,6 +28,18 @@ struct InteractionFields {
   std::vector<std::pair<std::string, double>> constants;
 };
 
+/// Picks, from rows stamped with increasing times, the first row at or after each multiple of
+/// a period (e.g. 50 Hz frames from 500 Hz rows).
+class PeriodPicker {
+ public:
+  explicit PeriodPicker(double period_s) : period_(period_s) {}
+  bool take(double t_s);
+
+ private:
+  double period_;
+  double next_ = -1e300;
+};
+
 class RunLog {
  public:
   /// Adds the channel once (a second call with the same id is ignored).
@@ -37,9 +49,11 @@ class RunLog {
   void add(Topic topic, double t_s, const nlohmann::json& message);
   /// /events: one message per stored event ("kind", text "detail" and the value if not 0).
   void add_events(const runtime::EventLog& events);
-  /// /plot/signals: one message per row of a signals.csv recorder (column "t" is the time);
-  /// /plot/interaction too when `fields` name columns of it.
-  void add_signals(const runtime::Recorder& signals, const InteractionFields& fields = {});
+  /// /plot/interaction: one message per row of a signals.csv recorder (column "t" is the time)
+  /// when `fields` name columns of it; /plot/signals: the whole row (every column) every
+  /// `signals_period_s` (0: every row; the default 50 Hz keeps a 500 Hz run's log small).
+  void add_signals(const runtime::Recorder& signals, const InteractionFields& fields = {},
+                   double signals_period_s = 0.02);
   /// The MCAP metadata record "tandem" (scenario, method, seed, person, ...).
   void set_metadata(const std::string& key, const std::string& value) { metadata_[key] = value; }
 

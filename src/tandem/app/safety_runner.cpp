@@ -1,6 +1,7 @@
 #include "tandem/app/safety_runner.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -11,10 +12,12 @@
 #include "tandem/app/pick_place_source.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/run_folder.hpp"
+#include "tandem/app/run_log.hpp"
 #include "tandem/app/run_output.hpp"
 #include "tandem/app/safety_person_stage.hpp"
 #include "tandem/app/safety_stage.hpp"
 #include "tandem/app/safety_tracking_stage.hpp"
+#include "tandem/app/scene_log.hpp"
 #include "tandem/app/scene_svg.hpp"
 #include "tandem/app/sim_run.hpp"
 #include "tandem/app/svg_plot.hpp"
@@ -92,6 +95,11 @@ class SafetyTruth : public runtime::Stage {
                                      "clearance_mujoco_m", "rate", "cycles", "mode", "hand_error_m",
                                      "guarded_parts", "tip_x", "tip_y", "tip_z", "ref_x", "ref_y",
                                      "ref_z"},
+            static_cast<std::size_t>(duration / s.filter.period) /
+                    static_cast<std::size_t>(every_) +
+                4)),
+        scene_(std::make_unique<runtime::Recorder>(
+            scene_columns(kin.dof()),
             static_cast<std::size_t>(duration / s.filter.period) /
                     static_cast<std::size_t>(every_) +
                 4)) {
@@ -182,6 +190,18 @@ class SafetyTruth : public runtime::Stage {
                             ref.y(),
                             ref.z()};
       trace_->add_row(row, std::size(row));
+      // run.mcap's scene: the measured joint angles and the true skeleton at the same instant.
+      if (scene_->new_row()) {
+        std::size_t col = 0;
+        scene_->set(col++, t);
+        for (int j = 0; j < kin_.dof(); ++j) scene_->set(col++, q_true[j]);
+        for (int j = 0; j < model::kSkeletonJoints; ++j) {
+          const auto jj = static_cast<std::size_t>(j);
+          const bool valid = truth_frame.valid[jj];
+          for (int a = 0; a < 3; ++a) scene_->set(col++, truth_frame.position[jj][a]);
+          scene_->set(col++, valid ? 1.0 : 0.0);
+        }
+      }
     }
   }
 
@@ -195,10 +215,20 @@ class SafetyTruth : public runtime::Stage {
     stats_.deviation_rms = ticks_ ? std::sqrt(dev_sq_ / static_cast<double>(ticks_)) : 0.0;
     stats_.fused_error_rms = err_n_ ? std::sqrt(err_sq_ / static_cast<double>(err_n_)) : 0.0;
     trace_->commit();
+    scene_->commit();
     return stats_;
   }
   /// The 50 Hz trace (moved out; call after finish()).
   std::unique_ptr<runtime::Recorder> take_trace() { return std::move(trace_); }
+  /// The 50 Hz scene rows (t, q_1..q_n, then x, y, z, valid of each skeleton joint), for run.mcap.
+  std::unique_ptr<runtime::Recorder> take_scene() { return std::move(scene_); }
+  static std::vector<std::string> scene_columns(int dof) {
+    std::vector<std::string> c = {"t"};
+    for (int j = 0; j < dof; ++j) c.push_back(fmt::format("q_{}", j + 1));
+    for (int j = 0; j < model::kSkeletonJoints; ++j)
+      for (const char* a : {"x", "y", "z", "valid"}) c.push_back(fmt::format("joint{}_{}", j, a));
+    return c;
+  }
 
  private:
   bool occluded(double t) const {
@@ -237,6 +267,7 @@ class SafetyTruth : public runtime::Stage {
   PolylineDistance path_distance_;
   long every_, ticks_ = 0;
   std::unique_ptr<runtime::Recorder> trace_;
+  std::unique_ptr<runtime::Recorder> scene_;
   RunStats stats_;
   double dev_sq_ = 0.0, err_sq_ = 0.0, hand_error_ = NAN;
   long err_n_ = 0;
@@ -331,6 +362,68 @@ std::string closest_approach_svg(const model::Kinematics& kin,
           1e3 * r.min_clearance, 1e3 * ds)});
 }
 
+
+/// run.mcap of one safety run (docs/live-view.md): /plot/safety from its trace rows, the 50 Hz
+/// scene (robot at the measured joint angles, the true person), /events for the safety layer's
+/// mode changes and the closest approach. After the run; not real-time. Returns the file's size
+/// (bytes) and the wall time (s) building and writing it took.
+std::pair<std::uint64_t, double> write_safety_log(const std::filesystem::path& file, const Scenario& s, const model::Kinematics& kin,
+                      const std::vector<safety::RobotCapsuleSpec>& tool, const model::HumanModel& human,
+                      const runtime::Recorder& trace, const runtime::Recorder& scene,
+                      const std::vector<Vec3>& nominal, const std::string& method) {
+  const auto start = std::chrono::steady_clock::now();
+  const double ds = s.safety.filter.barriers.barrier.safety_distance;
+  RunLog log;
+  log.set_metadata("scenario", s.name);
+  log.set_metadata("method", method);
+  log.set_metadata("seed", std::to_string(s.cell.seed));
+  log.set_metadata("person", "1");
+  log.set_metadata("people", std::to_string(s.safety.people));
+  log.add_channel(log_channel(Topic::safety_plot));
+  log.add_channel(log_channel(Topic::events));
+  const std::size_t t = trace.channel("t"), clearance = trace.channel("clearance_m"),
+                    mujoco = trace.channel("clearance_mujoco_m"), rate = trace.channel("rate"),
+                    mode = trace.channel("mode");
+  double previous_mode = NAN, closest = kInf, t_closest = 0.0;
+  for (std::size_t i = 0; i < trace.rows(); ++i) {
+    const double time = trace.at(i, t), m = trace.at(i, mode);
+    log.add(Topic::safety_plot, time,
+            {{"t", csv_number(time)},
+             {"clearance_m", csv_number(trace.at(i, clearance))},
+             {"clearance_mujoco_m", csv_number(trace.at(i, mujoco))},
+             {"d_s_m", csv_number(ds)},
+             {"rate", csv_number(trace.at(i, rate))},
+             {"mode", csv_number(m)}});
+    if (m != previous_mode && std::isfinite(m))
+      log.add(Topic::events, time,
+              event_message(time, "mode",
+                            std::string(safety::to_string(static_cast<safety::SafetyMode>(std::lround(m))))));
+    previous_mode = m;
+    if (trace.at(i, clearance) < closest) closest = trace.at(i, clearance), t_closest = time;
+  }
+  if (std::isfinite(closest))
+    log.add(Topic::events, t_closest,
+            event_message(t_closest, "closest_approach", fmt::format("{:.1f} mm (50 Hz trace)", 1e3 * closest)));
+  SceneLog frames(log, &kin, tool, ds);
+  frames.set_nominal_path(nominal);
+  std::vector<model::HumanBody> people(1);
+  model::SkeletonFrame f;
+  for (std::size_t i = 0; i < scene.rows(); ++i) {
+    std::size_t c = 0;
+    const double time = scene.at(i, c++);
+    JointVec q(kin.dof());
+    for (int j = 0; j < kin.dof(); ++j) q[j] = scene.at(i, c++);
+    for (std::size_t j = 0; j < f.position.size(); ++j, c += 4) {
+      f.position[j] = {scene.at(i, c), scene.at(i, c + 1), scene.at(i, c + 2)};
+      f.valid[j] = scene.at(i, c + 3) > 0.5;
+    }
+    model::build_human_body(human, f, nullptr, people[0]);
+    frames.add(time, q, Vec3::Zero(), people);
+  }
+  const std::uint64_t bytes = log.write_mcap(file);
+  return {bytes, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+}
+
 }  // namespace
 
 RunResult run_safety(const Scenario& s, const RunOptions& o) {
@@ -374,6 +467,10 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
 
   std::vector<RunStats> stats;
   std::vector<std::unique_ptr<runtime::Recorder>> traces;  // person 0 of each method
+  // run.mcap holds one run: the CBF's (else the first method's) with the first person.
+  const std::string log_method =
+      std::find(sc.methods.begin(), sc.methods.end(), "cbf") != sc.methods.end() ? "cbf" : sc.methods.front();
+  std::unique_ptr<runtime::Recorder> log_scene;
   for (const auto& name : sc.methods) {
     const SafetyMethod method = parse_safety_method(name);
     for (int k = 0; k < sc.people; ++k) {
@@ -409,6 +506,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
                         s.duration, std::lround(s.duration / cell.physics_dt()));
       stats.push_back(truth.finish());
       if (k == 0) traces.push_back(truth.take_trace());
+      if (k == 0 && name == log_method) log_scene = truth.take_scene();
     }
   }
 
@@ -613,6 +711,13 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
     images.push_back(file);
   }
   write_summary(r);
+  std::string mcap_note;
+  for (std::size_t i = 0; i < sc.methods.size(); ++i)
+    if (sc.methods[i] == log_method && log_scene) {
+      const auto [bytes, seconds] =
+          write_safety_log(r.folder / "run.mcap", s, kin, tool, human, *traces[i], *log_scene, nominal, log_method);
+      mcap_note = fmt::format(", {:.1f} MB, built and written in {:.2f} s", 1e-6 * static_cast<double>(bytes), seconds);
+    }
 
   std::string table =
       fmt::format("{:<16} {:>9} {:>11} {:>10} {:>9} {:>9} {:>8} {:>9} {:>10} {:>7} {:>8}\n",
@@ -633,7 +738,8 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
               sc.methods.size(), sc.people, s.cell.seed, s.cell.seed + sc.people - 1, s.duration,
               1.0 / sc.filter.period),
       "Files: runs.csv (one row per method and person), trace-<method>.csv, config.yaml, "
-      "summary.json.",
+      "summary.json, run.mcap (the " + log_method + " run of the first person: scene, plots, events" +
+          mcap_note + "; open it in Foxglove or Lichtblick).",
       {{"Comparison (means over people; min and feas are the smallest over runs)", table, {}},
        {"Plots (first person)", "", images}});
   return r;

@@ -17,6 +17,7 @@
 #include "tandem/app/coaching_runner.hpp"
 #include "tandem/app/safety_runner.hpp"
 #include "tandem/app/scheduling_runner.hpp"
+#include "tandem/app/run_mcap.hpp"
 #include "tandem/core/so3.hpp"
 #include "tandem/runtime/recorder.hpp"
 #include "tandem/runtime/sim_rig.hpp"
@@ -318,12 +319,13 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   r.folder = start_run_folder(o, s, cell.mjcf());
   recorder.log().write_csv(r.folder / "signals.csv");
   rig.events.write_csv(r.folder / "events.csv");
+  write_run_mcap(r.folder, s, {&recorder.log(), &rig.events, {{{"stiffness", "arm_stiffness"}}, {}}});
   write_plots(s, recorder.log(), r.folder, robot.dof());
   write_summary(r);
   write_run_report(r,
                    s.description + "\n\nRobot: " + robot.description +
                        "\nTool: " + (s.tool_description ? s.tool_description->description : "none"),
-                   "Files: config.yaml (resolved configuration), signals.csv, events.csv, summary.json, "
+                   "Files: config.yaml (resolved configuration), signals.csv, events.csv, run.mcap (Foxglove/Lichtblick), summary.json, "
                    "model.xml (open it in MuJoCo's simulate to look at the cell).",
                    {{"Cartesian tracking",
                      "Reference and actual TCP position; shaded: operator grasping.",

@@ -1,5 +1,6 @@
 #include "tandem/app/scheduling_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 
@@ -8,6 +9,7 @@
 #include "tandem/app/progress_bar.hpp"
 #include "tandem/app/report_html.hpp"
 #include "tandem/app/run_folder.hpp"
+#include "tandem/app/run_log.hpp"
 #include "tandem/app/schedule_command.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/scheduling/dispatcher.hpp"
@@ -16,6 +18,46 @@
 namespace tandem::app {
 
 using namespace scheduling;
+
+namespace {
+
+/// {"id", "worker", "start", "end"} of timed tasks (s).
+nlohmann::json schedule_tasks(const TaskModel& m, const std::vector<ExecutedTask>& tasks) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& t : tasks)
+    out.push_back({{"id", m.tasks[static_cast<std::size_t>(t.task)].name},
+                   {"worker", m.workers[static_cast<std::size_t>(t.worker)].name},
+                   {"start", t.start},
+                   {"end", t.end}});
+  return out;
+}
+
+/// run.mcap of a scheduling run: /schedule with the layer-1 plan at t = 0, then the two-layer
+/// simulated cycle 1 as it unfolds (the tasks finished so far, at each task's end), and
+/// /events for each task's start and end.
+void write_schedule_log(const std::filesystem::path& file, const Scenario& s, const TaskModel& m,
+                        const Schedule& plan, std::vector<ExecutedTask> executed) {
+  RunLog log;
+  log.set_metadata("scenario", s.name);
+  log.set_metadata("seed", std::to_string(s.cell.seed));
+  log.set_metadata("method", "two_layer");
+  log.add_channel(log_channel(Topic::schedule));
+  log.add_channel(log_channel(Topic::events));
+  log.add(Topic::schedule, 0.0, {{"t", 0.0}, {"tasks", schedule_tasks(m, plan_bars(plan))}});
+  std::stable_sort(executed.begin(), executed.end(), [](const auto& a, const auto& b) { return a.end < b.end; });
+  std::vector<ExecutedTask> done;
+  for (const auto& t : executed) {
+    const std::string what = m.tasks[static_cast<std::size_t>(t.task)].name + " by " +
+                             m.workers[static_cast<std::size_t>(t.worker)].name + (t.failed ? " (failed)" : "");
+    log.add(Topic::events, t.start, event_message(t.start, "task_start", what));
+    log.add(Topic::events, t.end, event_message(t.end, "task_end", what));
+    done.push_back(t);
+    log.add(Topic::schedule, t.end, {{"t", t.end}, {"tasks", schedule_tasks(m, done)}});
+  }
+  log.write_mcap(file);
+}
+
+}  // namespace
 
 RunResult run_scheduling(const Scenario& s, const RunOptions& o) {
   const SchedulingScenario& sc = s.scheduling;
@@ -83,6 +125,7 @@ RunResult run_scheduling(const Scenario& s, const RunOptions& o) {
                                    fmt::format("{}: two-layer, simulated cycle 1", m.name)));
   write_svg(r.folder / "idle.svg",
             render_svg_plot({"Robot idle time per simulated cycle", "cycle", "robot idle [s]", idle, {}}));
+  write_schedule_log(r.folder / "run.mcap", s, m, plan, two.cycles.empty() ? std::vector<ExecutedTask>{} : two.cycles.front().executed);
   std::vector<Metric> table;
   for (const auto& mv : r.metrics) table.push_back({mv.label, mv.value, mv.unit});
   std::string text = s.description + "\n\nTask model: " + sc.tasks;
@@ -90,7 +133,7 @@ RunResult run_scheduling(const Scenario& s, const RunOptions& o) {
   for (const auto& f : r.failed_checks) text += "\n- " + f;
   write_report_html(r.folder / "report.html",
                     render_report_html("Tandem run: " + s.name, table,
-                                       {{"Run", text + "\n\nFiles: cycles.csv, config.yaml, summary.json.", {}},
+                                       {{"Run", text + "\n\nFiles: cycles.csv, config.yaml, summary.json, run.mcap (/schedule and /events of the plan and of simulated cycle 1).", {}},
                                         {"Plan", "Layer 1 (MILP, CBC): the timed plan per worker.", {"gantt.svg"}},
                                         {"Simulated cycles", "Cycle 1 with layer 2, and robot idle per cycle for the three methods.",
                                          {"gantt-two-layer-cycle1.svg", "idle.svg"}}}));

@@ -16,6 +16,7 @@
 #include "tandem/app/walkthrough_painter.hpp"
 #include "tandem/app/walkthrough_playback_error.hpp"
 #include "tandem/app/walkthrough_stage.hpp"
+#include "tandem/app/run_mcap.hpp"
 #include "tandem/runtime/recorder.hpp"
 #include "tandem/runtime/sim_rig.hpp"
 #include "tandem/sim/cell.hpp"
@@ -214,6 +215,7 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
   r.folder = start_run_folder(o, s, cell.mjcf());
   truth.log().write_csv(r.folder / "signals.csv");
   rig.events.write_csv(r.folder / "events.csv");
+  write_run_mcap(r.folder, s, {&truth.log(), &rig.events, {}});
   program.taught().save(r.folder / "taught_path.csv");
   write_summary(r);
 
@@ -249,7 +251,7 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
                                 {"dynamic Fz", t, col("contact_fz")}, {"static-only Fy", t, col("static_fy")}},
                                playback_band}}));
   write_run_report(r, s.description + "\n\nRobot: " + robot.description + "\nTool: " + tool.description,
-                   "Files: taught_path.csv (the recorded path), signals.csv, events.csv (the controller's faults), config.yaml, summary.json, model.xml.",
+                   "Files: taught_path.csv (the recorded path), signals.csv, events.csv (the controller's faults), run.mcap (Foxglove/Lichtblick), config.yaml, summary.json, model.xml.",
                    {{"Paths", "The guided (taught) TCP path and its playback, seen from the panel.", {"paths.svg"}},
                     {"Teaching and playback", "Teaching, pause with re-zeroing, then playback (shaded) with nobody touching the robot: the contact estimate there is the compensation's residual.", {"teach_and_play.svg"}}});
   return r;

@@ -48,7 +48,7 @@ TEST(RunLog, SignalsEqualTheirCsvRowsAndComeBackInTimeOrder) {
   RunLog log;
   log.set_metadata("scenario", "unit");
   log.add_events(events);  // channel by channel: events first, then signals
-  log.add_signals(rec, {{{"psi", "psi"}, {"tank_j", "tank_energy"}}, {{"epsilon", 0.25}}});
+  log.add_signals(rec, {{{"psi", "psi"}, {"tank_j", "tank_energy"}}, {{"epsilon", 0.25}}}, 0.0);  // every row
   const auto file = temp("run.mcap");
   const std::uint64_t size = log.write_mcap(file);
   EXPECT_EQ(size, std::filesystem::file_size(file));
@@ -89,6 +89,18 @@ TEST(RunLog, SignalsEqualTheirCsvRowsAndComeBackInTimeOrder) {
   }
   EXPECT_EQ(row, rows.size());
   EXPECT_EQ(event_kinds, (std::vector<std::string>{"fault", "overrun"}));  // by time, not by order added
+}
+
+TEST(RunLog, PeriodPickerTakesTheFirstRowOfEachPeriod) {
+  PeriodPicker every(0.02);
+  std::vector<int> taken;
+  double t = 0.0;
+  for (int i = 0; i < 500; ++i, t += 0.002)  // 500 Hz rows as a simulation sums them
+    if (every.take(t)) taken.push_back(i);
+  ASSERT_EQ(taken.size(), 50u);
+  for (std::size_t k = 0; k < taken.size(); ++k) EXPECT_EQ(taken[k], static_cast<int>(10 * k));
+  PeriodPicker all(0.0);
+  EXPECT_TRUE(all.take(0.0) && all.take(0.0) && all.take(1e-9));
 }
 
 TEST(RunLog, RefusesAMessageOnAChannelNotAdded) {
