@@ -4,7 +4,8 @@
 /// log-time order from a start time, reading only the chunks whose time range reaches it (the
 /// chunk index is the seek; no full scan). Checks the magic at both ends, every record length
 /// against its container, the summary CRC and each chunk's CRC; a truncated or corrupt file is
-/// refused with std::runtime_error naming the path and what is wrong. Not real-time.
+/// refused with std::runtime_error naming the path and what is wrong. Not real-time; one thread at
+/// a time (the reads share one file handle).
 
 #include <cstdint>
 #include <filesystem>
