@@ -42,6 +42,8 @@ find_package(urdfdom REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+# Cyclone DDS (distribution, C API; idlc_generate for the wire types in interfaces/).
+find_package(CycloneDDS REQUIRED)
 # CBC (MILP of the scheduler) ships no CMake config, only pkg-config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CBC REQUIRED IMPORTED_TARGET cbc)
@@ -142,6 +144,7 @@ function(tandem_module name)
   endif()
 endfunction()
 
+add_subdirectory(interfaces)
 add_subdirectory(src/tandem)
 if(TANDEM_BENCH)
   add_subdirectory(bench)

@@ -1,0 +1,5 @@
+string task
+string worker
+# s, cell time
+float64 start
+float64 end
