@@ -38,8 +38,10 @@ tandem_module(sim
   DEPS tandem_model mujoco::mujoco)
 
 # The cell's runtime: driver interface and drivers, executors, stages, recorder, event log.
+# DDS (dds_*): Cyclone's C API and the idlc-generated wire types (interfaces/).
 tandem_module(runtime
-  DEPS tandem_sim tandem_interaction tandem_safety tandem_prediction tandem_scheduling)
+  DEPS tandem_sim tandem_interaction tandem_safety tandem_prediction tandem_scheduling
+       tandem_wire_types)
 
 tandem_module(app
   DEPS tandem_runtime tandem_sim tandem_interaction tandem_scheduling tandem_prediction tandem_safety nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
