@@ -52,10 +52,19 @@ target_link_libraries(tandem PRIVATE tandem_app)
 tandem_use_pch(tandem lib)
 set_target_properties(tandem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-# The CLI tests run the real binary.
+# A second DDS vendor for the wire-compatibility tests only: eProsima Fast DDS (ROS 2's default
+# middleware) with its own hand-written ROS 2 types (tests/fastdds/fastdds_peer.cpp), no Tandem code.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+add_executable(tandem_fastdds_peer ${PROJECT_SOURCE_DIR}/tests/fastdds/fastdds_peer.cpp)
+target_compile_options(tandem_fastdds_peer PRIVATE ${TANDEM_WARNINGS})
+target_link_libraries(tandem_fastdds_peer PRIVATE fastrtps fastcdr)
+
+# The CLI tests run the real binary (and the DDS interop tests the Fast DDS peer).
 if(TARGET tandem_app_tests)
-  add_dependencies(tandem_app_tests tandem)
-  target_compile_definitions(tandem_app_tests PRIVATE TANDEM_BINARY="$<TARGET_FILE:tandem>")
+  add_dependencies(tandem_app_tests tandem tandem_fastdds_peer)
+  target_compile_definitions(tandem_app_tests PRIVATE TANDEM_BINARY="$<TARGET_FILE:tandem>"
+                             TANDEM_FASTDDS_PEER="$<TARGET_FILE:tandem_fastdds_peer>")
 endif()
 
 # Every shipped safety scenario in full (all its people and its whole duration) through the CLI,

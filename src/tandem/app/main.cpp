@@ -6,6 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "tandem/app/dds_commands.hpp"
+#include "tandem/app/dds_perf_command.hpp"
+#include "tandem/app/dds_run.hpp"
 #include "tandem/app/driver_choice.hpp"
 #include "tandem/app/excitation_runner.hpp"
 #include "tandem/app/oscillation_study.hpp"
@@ -35,6 +38,7 @@ struct CommonRunFlags {
   std::optional<double> duration;
   std::string driver = "sim";  // `run` only
   std::string robot;
+  app::DdsRunOptions dds;      // `run` only
 };
 
 void add_run_flags(CLI::App* cmd, CommonRunFlags& f) {
@@ -56,12 +60,24 @@ int run_one(const std::filesystem::path& file, const CommonRunFlags& f) {
   o.progress = !f.json;
   // Everything is loaded and validated before a folder is made or a step is taken.
   const app::Scenario s = app::with_options(app::load_scenario(file), o);
+  // --dds: the cell's state on ROS 2 topics from the tap after the runner's own stages.
+  std::optional<app::DdsRunPublisher> dds;
+  if (f.dds.enabled) {
+    dds.emplace(s, f.dds);
+    o.stages_after.push_back(&dds->tap());
+    dds->wait_for_readers();
+  }
   const app::RunResult r = app::run_scenario(s, o);
-  if (f.json)
-    std::cout << r.to_json().dump() << std::endl;
-  else
+  if (dds) dds->stop();
+  if (f.json) {
+    nlohmann::json j = r.to_json();
+    if (dds) j["dds"] = dds->summary();
+    std::cout << j.dump() << std::endl;
+  } else {
     std::cout << app::format_metrics_table(r) << "  report: " << (r.folder / "report.html").string()
               << std::endl;
+    if (dds) std::cout << "  dds: " << dds->summary().dump() << std::endl;
+  }
   return r.passed() ? kOk : kChecksFailed;
 }
 
@@ -220,6 +236,20 @@ int main(int argc, char** argv) {
                   "controller over RSI, needs --robot)")
       ->capture_default_str();
   run->add_option("--robot", run_flags.robot, "HOST:PORT of the robot controller (--driver rsi)");
+  run->add_flag("--dds", run_flags.dds.enabled,
+                "publish the cell's state over DDS while it runs (rt/joint_states, rt/ft_sensor/wrench,\n"
+                "rt/tcp_pose, rt/clock; ROS 2 names and types; docs/distribution.md)");
+  run->add_option("--dds-domain", run_flags.dds.domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232));
+  run->add_option("--dds-rate", run_flags.dds.rate, "Hz of cell time at which the state is published")
+      ->capture_default_str()
+      ->check(CLI::Range(0.001, 100000.0));
+  run->add_option("--dds-wait-readers", run_flags.dds.wait_readers,
+                  "wait until N readers of rt/joint_states have matched before the run starts (at most 10 s)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  run->add_option("--dds-config", run_flags.dds.config,
+                  "Cyclone DDS XML configuration (default: CYCLONEDDS_URI, else the shipped loopback one)");
 
   std::string id_log;
   bool id_json = false;
@@ -272,6 +302,8 @@ int main(int argc, char** argv) {
   app::add_prediction_commands(cli);
   app::add_rt_check_command(cli);
   app::add_rsi_commands(cli);
+  app::add_dds_commands(cli);
+  app::add_dds_perf_command(cli);
 
   app::ScheduleOptions sched_opts;
   auto* schedule = cli.add_subcommand(
@@ -319,6 +351,8 @@ int main(int argc, char** argv) {
     if (const auto rc = app::run_prediction_command()) return *rc;
     if (const auto rc = app::run_rt_check_command()) return *rc;
     if (const auto rc = app::run_rsi_command()) return *rc;
+    if (const auto rc = app::run_dds_command()) return *rc;
+    if (const auto rc = app::run_dds_perf_command()) return *rc;
   } catch (const ConfigError& e) {
     // Every bad-input path of every command ends here: the loaders and option checks throw
     // ConfigError (file, line, key, value, what is allowed), never anything else.

@@ -39,6 +39,9 @@ struct CellStatePublisherParams {
   std::string sensor_frame = "ft_sensor";  ///< frame_id of rt/ft_sensor/wrench
   bool clock = true;                     ///< publish rt/clock (simulation's cell clock)
   std::size_t queue = 64;                ///< states waiting for the publisher, >= 1
+  /// QoS of the four topics; the cell's is DdsQosSpec::state() (a measurement of reliable
+  /// delivery sets reliable with a deeper history).
+  DdsQosSpec qos = DdsQosSpec::state();
 };
 
 class CellStatePublisher {

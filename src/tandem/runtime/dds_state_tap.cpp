@@ -1,16 +1,23 @@
 #include "tandem/runtime/dds_state_tap.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "tandem/core/config.hpp"
 
 namespace tandem::runtime {
 
-DdsStateTap::DdsStateTap(CellStatePublisher& publisher, int divisor, const model::Kinematics* kin)
-    : publisher_(publisher), divisor_(divisor), kin_(kin) {
-  if (divisor < 1) throw ConfigError("", "dds divisor", std::to_string(divisor), ">= 1");
+DdsStateTap::DdsStateTap(CellStatePublisher& publisher, double rate, const model::Kinematics* kin)
+    : publisher_(publisher), rate_(rate), kin_(kin) {
+  if (!(rate >= 0.0) || !std::isfinite(rate))
+    throw ConfigError("", "dds rate", std::to_string(rate), ">= 0 Hz (0: every period)");
 }
 
 void DdsStateTap::update(Cycle& c) noexcept {
-  if (c.measurement == nullptr || c.index % divisor_ != 0) return;
+  if (c.measurement == nullptr) return;
+  if (divisor_ == 0)
+    divisor_ = rate_ > 0.0 ? std::max<std::int64_t>(1, std::llround(1.0 / (rate_ * c.period))) : 1;
+  if (c.index % divisor_ != 0) return;
   const DriverMeasurement& m = *c.measurement;
   state_.time = c.time;
   state_.q = m.q;

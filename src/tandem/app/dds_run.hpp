@@ -1,0 +1,56 @@
+#pragma once
+/// `tandem run <scenario> --dds`: the run publishes the cell's state on ROS 2 topics while it
+/// runs (rt/joint_states, rt/ft_sensor/wrench, rt/tcp_pose, rt/clock), stamped with the cell
+/// clock, from the recorder-tap position of the 1 kHz pipeline (runtime::DdsStateTap appended
+/// to the runner's stages): the runners and their results are unchanged, and the loop only
+/// pushes plain structs to the publisher's thread. A simulated run goes as fast as it can (its
+/// real-time factor): subscribers follow rt/clock (use_sim_time in ROS 2).
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "tandem/app/scenario.hpp"
+#include "tandem/model/kinematics.hpp"
+#include "tandem/runtime/dds_cell_publisher.hpp"
+#include "tandem/runtime/dds_participant.hpp"
+#include "tandem/runtime/dds_state_tap.hpp"
+
+namespace tandem::app {
+
+struct DdsRunOptions {
+  bool enabled = false;
+  std::optional<int> domain;  ///< default: ROS_DOMAIN_ID, else 0
+  std::string config;         ///< Cyclone XML; default: CYCLONEDDS_URI, else the loopback one
+  double rate = 100.0;        ///< Hz of the state topics (cell time)
+  /// Before the run starts, wait (up to wait_timeout s) until this many readers of
+  /// rt/joint_states have matched: a fast simulated run is over before discovery otherwise.
+  int wait_readers = 0;
+  double wait_timeout = 10.0;
+};
+
+class DdsRunPublisher {
+ public:
+  /// ConfigError for a scenario without a robot loop (scheduling) or a bad rate/domain.
+  DdsRunPublisher(const Scenario& s, const DdsRunOptions& o);
+  runtime::Stage& tap() noexcept { return tap_; }
+  /// Waits for DdsRunOptions::wait_readers matched readers; std::runtime_error naming the
+  /// topic when they do not come within wait_timeout.
+  void wait_for_readers() const;
+  /// Publishes what is still queued and ends the publisher's thread.
+  void stop() { publisher_.stop(); }
+  /// {domain, rate_hz, states_pushed, states_published, states_dropped, write_errors}
+  nlohmann::json summary() const;
+
+ private:
+  runtime::DdsParticipant participant_;
+  model::Kinematics kin_;
+  runtime::CellStatePublisher publisher_;
+  runtime::DdsStateTap tap_;
+  double rate_;
+  int wait_readers_;
+  double wait_timeout_;
+};
+
+}  // namespace tandem::app
