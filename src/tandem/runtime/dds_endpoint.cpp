@@ -63,6 +63,12 @@ std::uint32_t DdsReader::matched() const noexcept {
   return s.current_count;
 }
 
+std::uint32_t DdsReader::writers_alive() const noexcept {
+  dds_liveliness_changed_status_t s{};
+  if (dds_get_liveliness_changed_status(reader_.get(), &s) < 0) return 0;
+  return s.alive_count;
+}
+
 std::uint32_t DdsReader::liveliness_lost() const noexcept {
   dds_liveliness_changed_status_t s{};
   if (dds_get_liveliness_changed_status(reader_.get(), &s) < 0) return 0;

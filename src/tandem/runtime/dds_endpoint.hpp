@@ -61,7 +61,10 @@ class DdsReader {
   void wake() noexcept { dds_set_guardcondition(guard_.get(), true); }
   /// Writers currently matched.
   std::uint32_t matched() const noexcept;
-  /// Writers that stopped asserting their liveliness (lease expired or process gone) so far.
+  /// Matched writers whose liveliness is asserted now: one whose process died drops out once
+  /// its lease (DdsQosSpec::lease, offered by the writer) has expired.
+  std::uint32_t writers_alive() const noexcept;
+  /// Writers currently not alive (lease expired, process gone).
   std::uint32_t liveliness_lost() const noexcept;
   dds_entity_t handle() const noexcept { return reader_.get(); }
 

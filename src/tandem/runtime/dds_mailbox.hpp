@@ -37,6 +37,8 @@ class DdsMailbox {
   std::uint64_t accepted() const noexcept { return accepted_.load(std::memory_order_acquire); }
   std::uint64_t malformed() const noexcept { return malformed_.load(std::memory_order_acquire); }
   WireCheck last_problem() const noexcept { return last_problem_.load(std::memory_order_acquire); }
+  /// Writers alive now (liveliness): 0 once the publishing process is gone and its lease out.
+  std::uint32_t writers_alive() const noexcept { return reader_.writers_alive(); }
   const DdsReader& reader() const noexcept { return reader_; }
 
  private:
