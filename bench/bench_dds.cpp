@@ -31,16 +31,19 @@ runtime::DdsParams bench_domain() {
 void BM_DdsPublishJointState(benchmark::State& st) {
   const runtime::DdsParticipant participant(bench_domain());
   const runtime::DdsParticipant other(bench_domain());
-  runtime::DdsWriter writer(participant, sensor_msgs_msg_dds__JointState__desc, "rt/bench_joint_states",
-                            runtime::DdsQosSpec::state());
+  runtime::DdsWriter writer(participant, sensor_msgs_msg_dds__JointState__desc,
+                            "rt/bench_joint_states", runtime::DdsQosSpec::state());
   std::unique_ptr<runtime::DdsReader> reader;
   if (st.range(0) == 1) {
-    reader = std::make_unique<runtime::DdsReader>(other, sensor_msgs_msg_dds__JointState__desc,
-                                                  "rt/bench_joint_states", runtime::DdsQosSpec::state());
-    for (int i = 0; i < 500 && writer.matched() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    reader =
+        std::make_unique<runtime::DdsReader>(other, sensor_msgs_msg_dds__JointState__desc,
+                                             "rt/bench_joint_states", runtime::DdsQosSpec::state());
+    for (int i = 0; i < 500 && writer.matched() == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     if (writer.matched() == 0) st.SkipWithError("the reader did not match");
   }
-  runtime::JointStateEncoder enc({"shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"});
+  runtime::JointStateEncoder enc(
+      {"shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3"});
   runtime::JointStateSample s;
   s.position = (JointVec(6) << 0.1, -1.2, 1.3, -0.4, 0.5, -0.6).finished();
   s.velocity = JointVec::Constant(6, 0.01);
@@ -69,7 +72,8 @@ void BM_DdsStatePush(benchmark::State& st) {
     pub.push(s);
   }
   pub.stop();
-  st.counters["dropped_fraction"] = static_cast<double>(pub.dropped()) / static_cast<double>(pub.pushed());
+  st.counters["dropped_fraction"] =
+      static_cast<double>(pub.dropped()) / static_cast<double>(pub.pushed());
 }
 BENCHMARK(BM_DdsStatePush);
 

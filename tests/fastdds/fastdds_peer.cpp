@@ -24,6 +24,8 @@
 
 #include <fastcdr/Cdr.h>
 #include <fastcdr/FastBuffer.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -33,12 +35,10 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/IPLocator.h>
 
 using namespace eprosima::fastdds::dds;
-using eprosima::fastrtps::rtps::SerializedPayload_t;
 using eprosima::fastrtps::rtps::InstanceHandle_t;
+using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 namespace {
 
@@ -62,8 +62,12 @@ struct WrenchStamped {  // geometry_msgs/msg/WrenchStamped
   double torque[3] = {0, 0, 0};
 };
 
-void put(eprosima::fastcdr::Cdr& c, const Header& h) { c << h.stamp.sec << h.stamp.nanosec << h.frame_id; }
-void get(eprosima::fastcdr::Cdr& c, Header& h) { c >> h.stamp.sec >> h.stamp.nanosec >> h.frame_id; }
+void put(eprosima::fastcdr::Cdr& c, const Header& h) {
+  c << h.stamp.sec << h.stamp.nanosec << h.frame_id;
+}
+void get(eprosima::fastcdr::Cdr& c, Header& h) {
+  c >> h.stamp.sec >> h.stamp.nanosec >> h.frame_id;
+}
 void put(eprosima::fastcdr::Cdr& c, const JointState& m) {
   put(c, m.header);
   c << m.name << m.position << m.velocity << m.effort;
@@ -96,7 +100,8 @@ class RosType : public TopicDataType {
   }
   bool serialize(void* data, SerializedPayload_t* payload) override {
     eprosima::fastcdr::FastBuffer buf(reinterpret_cast<char*>(payload->data), payload->max_size);
-    eprosima::fastcdr::Cdr ser(buf, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS, eprosima::fastcdr::Cdr::DDS_CDR);
+    eprosima::fastcdr::Cdr ser(buf, eprosima::fastcdr::Cdr::LITTLE_ENDIANNESS,
+                               eprosima::fastcdr::Cdr::DDS_CDR);
     payload->encapsulation = CDR_LE;
     try {
       ser.serialize_encapsulation();
@@ -109,7 +114,8 @@ class RosType : public TopicDataType {
   }
   bool deserialize(SerializedPayload_t* payload, void* data) override {
     eprosima::fastcdr::FastBuffer buf(reinterpret_cast<char*>(payload->data), payload->length);
-    eprosima::fastcdr::Cdr deser(buf, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+    eprosima::fastcdr::Cdr deser(buf, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                                 eprosima::fastcdr::Cdr::DDS_CDR);
     try {
       deser.read_encapsulation();
       get(deser, *static_cast<T*>(data));
@@ -136,13 +142,15 @@ void print_doubles(const double* v, std::size_t n) {
   std::printf("]");
 }
 void print_header(const Header& h) {
-  std::printf("{\"header\":{\"stamp\":{\"sec\":%" PRId32 ",\"nanosec\":%" PRIu32 "},\"frame_id\":\"%s\"}",
+  std::printf("{\"header\":{\"stamp\":{\"sec\":%" PRId32 ",\"nanosec\":%" PRIu32
+              "},\"frame_id\":\"%s\"}",
               h.stamp.sec, h.stamp.nanosec, h.frame_id.c_str());
 }
 void print(const JointState& m) {
   print_header(m.header);
   std::printf(",\"name\":[");
-  for (std::size_t i = 0; i < m.name.size(); ++i) std::printf("%s\"%s\"", i ? "," : "", m.name[i].c_str());
+  for (std::size_t i = 0; i < m.name.size(); ++i)
+    std::printf("%s\"%s\"", i ? "," : "", m.name[i].c_str());
   std::printf("],\"position\":");
   print_doubles(m.position.data(), m.position.size());
   std::printf(",\"velocity\":");
@@ -189,7 +197,8 @@ DomainParticipant* make_participant(int domain) {
   peer.port = 0;  // 0: the discovery ports of participant ids 0.. on that address
   qos.wire_protocol().builtin.initialPeersList.push_back(peer);
   qos.wire_protocol().builtin.discovery_config.leaseDuration_announcementperiod = {0, 200'000'000};
-  return DomainParticipantFactory::get_instance()->create_participant(static_cast<DomainId_t>(domain), qos);
+  return DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<DomainId_t>(domain), qos);
 }
 
 struct Args {
@@ -207,11 +216,16 @@ bool parse(int argc, char** argv, Args& a) {
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const char* v = argv[i + 1];
-    if (k == "--domain") a.domain = std::atoi(v);
-    else if (k == "--count") a.count = std::atol(v);
-    else if (k == "--rate") a.rate = std::atof(v);
-    else if (k == "--timeout") a.timeout = std::atof(v);
-    else return false;
+    if (k == "--domain")
+      a.domain = std::atoi(v);
+    else if (k == "--count")
+      a.count = std::atol(v);
+    else if (k == "--rate")
+      a.rate = std::atof(v);
+    else if (k == "--timeout")
+      a.timeout = std::atof(v);
+    else
+      return false;
   }
   return (a.mode == "sub" && (a.what == "joint_states" || a.what == "wrench")) ||
          (a.mode == "pub" && a.what == "joint_states");
@@ -236,7 +250,8 @@ int subscribe(DomainParticipant* p, const char* type_name, const char* topic_nam
     reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000));
     T sample;
     SampleInfo info;
-    while (received < a.count && reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
+    while (received < a.count &&
+           reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
       print(sample);
       ++received;
@@ -270,7 +285,8 @@ int publish(DomainParticipant* p, const Args& a) {
     writer->get_publication_matched_status(st);
     if (st.current_count > 0) break;
     if (std::chrono::steady_clock::now() > end) {
-      std::fprintf(stderr, "fastdds_peer: no reader of rt/joint_states matched within %g s\n", a.timeout);
+      std::fprintf(stderr, "fastdds_peer: no reader of rt/joint_states matched within %g s\n",
+                   a.timeout);
       return 1;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -296,9 +312,10 @@ int publish(DomainParticipant* p, const Args& a) {
 int main(int argc, char** argv) {
   Args a;
   if (!parse(argc, argv, a)) {
-    std::fprintf(stderr,
-                 "usage: fastdds_peer sub joint_states|wrench --domain D [--count N] [--timeout S]\n"
-                 "       fastdds_peer pub joint_states --domain D [--count N] [--rate HZ] [--timeout S]\n");
+    std::fprintf(
+        stderr,
+        "usage: fastdds_peer sub joint_states|wrench --domain D [--count N] [--timeout S]\n"
+        "       fastdds_peer pub joint_states --domain D [--count N] [--rate HZ] [--timeout S]\n");
     return 2;
   }
   DomainParticipant* p = make_participant(a.domain);
@@ -310,7 +327,8 @@ int main(int argc, char** argv) {
   if (a.mode == "sub" && a.what == "joint_states")
     rc = subscribe<JointState>(p, "sensor_msgs::msg::dds_::JointState_", "rt/joint_states", a);
   else if (a.mode == "sub")
-    rc = subscribe<WrenchStamped>(p, "geometry_msgs::msg::dds_::WrenchStamped_", "rt/ft_sensor/wrench", a);
+    rc = subscribe<WrenchStamped>(p, "geometry_msgs::msg::dds_::WrenchStamped_",
+                                  "rt/ft_sensor/wrench", a);
   else
     rc = publish(p, a);
   DomainParticipantFactory::get_instance()->delete_participant(p);

@@ -66,16 +66,17 @@ int run_topics(const DdsCli& c) {
                       {"types", t.types},
                       {"writers", t.writers},
                       {"readers", t.readers}});
-    std::cout << nlohmann::json{{"domain", participant.domain_id()}, {"topics", list}}.dump() << std::endl;
+    std::cout << nlohmann::json{{"domain", participant.domain_id()}, {"topics", list}}.dump()
+              << std::endl;
     return 0;
   }
-  std::cout << fmt::format("domain {} ({}): {} topics after {:g} s of discovery\n", participant.domain_id(),
-                           participant.config(), topics.size(), c.wait);
+  std::cout << fmt::format("domain {} ({}): {} topics after {:g} s of discovery\n",
+                           participant.domain_id(), participant.config(), topics.size(), c.wait);
   for (const auto& t : topics) {
     std::string types;
     for (const auto& ty : t.types) types += (types.empty() ? "" : ", ") + ty;
-    std::cout << fmt::format("  {:<32} {:<44} {} writer(s), {} reader(s)\n", t.topic, types, t.writers,
-                             t.readers);
+    std::cout << fmt::format("  {:<32} {:<44} {} writer(s), {} reader(s)\n", t.topic, types,
+                             t.writers, t.readers);
   }
   return 0;
 }
@@ -97,8 +98,9 @@ int run_echo(const DdsCli& c) {
   }
   const dds_topic_descriptor_t* type = runtime::find_wire_type(writer->type);
   if (type == nullptr) {
-    std::cerr << fmt::format("echo: {} has type {}, which tandem does not know (see interfaces/idl/)\n",
-                             topic, writer->type);
+    std::cerr << fmt::format(
+        "echo: {} has type {}, which tandem does not know (see interfaces/idl/)\n", topic,
+        writer->type);
     return 1;
   }
   // The writer's reliability and durability: a reliable, transient-local topic (events) gives
@@ -108,8 +110,8 @@ int run_echo(const DdsCli& c) {
   qos.durability = writer->durability;
   qos.depth = 64;
   runtime::DdsReader reader(participant, *type, topic, qos);
-  std::cerr << fmt::format("echo: {} ({}, {}) on domain {}\n", topic, writer->type, qos_name(qos.reliability),
-                           participant.domain_id());
+  std::cerr << fmt::format("echo: {} ({}, {}) on domain {}\n", topic, writer->type,
+                           qos_name(qos.reliability), participant.domain_id());
   long received = 0;
   while ((c.count == 0 || received < c.count) && left() > 0.0) {
     reader.take(
@@ -122,8 +124,8 @@ int run_echo(const DdsCli& c) {
         std::min(left(), 0.1));
   }
   if (c.count != 0 && received < c.count) {
-    std::cerr << fmt::format("echo: {} of {} samples of {} within {:g} s\n", received, c.count, topic,
-                             c.timeout);
+    std::cerr << fmt::format("echo: {} of {} samples of {} within {:g} s\n", received, c.count,
+                             topic, c.timeout);
     return 1;
   }
   return 0;
@@ -153,7 +155,9 @@ void add_dds_commands(CLI::App& cli) {
   c.echo->add_option("--count", c.count, "stop after N samples (0: no limit)")
       ->capture_default_str()
       ->check(CLI::Range(0L, 1'000'000'000L));
-  c.echo->add_option("--timeout", c.timeout, "give up after s, waiting for the writer included (0: never)")
+  c.echo
+      ->add_option("--timeout", c.timeout,
+                   "give up after s, waiting for the writer included (0: never)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e6));
 }

@@ -11,7 +11,9 @@ namespace tandem::app {
 namespace dds_json_detail {
 using nlohmann::json;
 
-json j(const builtin_interfaces_msg_dds__Time_& t) { return {{"sec", t.sec}, {"nanosec", t.nanosec}}; }
+json j(const builtin_interfaces_msg_dds__Time_& t) {
+  return {{"sec", t.sec}, {"nanosec", t.nanosec}};
+}
 json j(const std_msgs_msg_dds__Header_& h) {
   return {{"stamp", j(h.stamp)}, {"frame_id", h.frame_id != nullptr ? h.frame_id : ""}};
 }
@@ -23,8 +25,12 @@ json j(const geometry_msgs_msg_dds__Quaternion_& q) {
 json j(const geometry_msgs_msg_dds__Pose_& p) {
   return {{"position", j(p.position)}, {"orientation", j(p.orientation)}};
 }
-json j(const geometry_msgs_msg_dds__Wrench_& w) { return {{"force", j(w.force)}, {"torque", j(w.torque)}}; }
-json j(const geometry_msgs_msg_dds__Twist_& t) { return {{"linear", j(t.linear)}, {"angular", j(t.angular)}}; }
+json j(const geometry_msgs_msg_dds__Wrench_& w) {
+  return {{"force", j(w.force)}, {"torque", j(w.torque)}};
+}
+json j(const geometry_msgs_msg_dds__Twist_& t) {
+  return {{"linear", j(t.linear)}, {"angular", j(t.angular)}};
+}
 json j(const dds_sequence_double& s) {
   json a = json::array();
   for (std::uint32_t i = 0; i < s._length; ++i) a.push_back(s._buffer[i]);
@@ -32,7 +38,8 @@ json j(const dds_sequence_double& s) {
 }
 json j(const dds_sequence_string& s) {
   json a = json::array();
-  for (std::uint32_t i = 0; i < s._length; ++i) a.push_back(s._buffer[i] != nullptr ? s._buffer[i] : "");
+  for (std::uint32_t i = 0; i < s._length; ++i)
+    a.push_back(s._buffer[i] != nullptr ? s._buffer[i] : "");
   return a;
 }
 const char* str(const char* s) { return s != nullptr ? s : ""; }
@@ -79,44 +86,60 @@ std::optional<nlohmann::json> wire_to_json(std::string_view type, const void* s)
   if (type == "geometry_msgs::msg::dds_::Wrench_") return j(as<geometry_msgs_msg_dds__Wrench_>(s));
   if (type == "geometry_msgs::msg::dds_::Pose_") return j(as<geometry_msgs_msg_dds__Pose_>(s));
   if (type == "geometry_msgs::msg::dds_::Twist_") return j(as<geometry_msgs_msg_dds__Twist_>(s));
-  if (type == "builtin_interfaces::msg::dds_::Time_") return j(as<builtin_interfaces_msg_dds__Time_>(s));
+  if (type == "builtin_interfaces::msg::dds_::Time_")
+    return j(as<builtin_interfaces_msg_dds__Time_>(s));
   if (type == "std_msgs::msg::dds_::Header_") return j(as<std_msgs_msg_dds__Header_>(s));
   if (type == "rosgraph_msgs::msg::dds_::Clock_")
     return json{{"clock", j(as<rosgraph_msgs_msg_dds__Clock_>(s).clock)}};
   if (type == "tandem_msgs::msg::dds_::SkeletonFused_") {
     const auto& m = as<tandem_msgs_msg_dds__SkeletonFused_>(s);
-    return json{{"header", j(m.header)},         {"position", arr(m.position)},
-                {"orientation", arr(m.orientation)}, {"valid", arr(m.valid)},
-                {"known", m.known},                 {"age", m.age}};
+    return json{{"header", j(m.header)},
+                {"position", arr(m.position)},
+                {"orientation", arr(m.orientation)},
+                {"valid", arr(m.valid)},
+                {"known", m.known},
+                {"age", m.age}};
   }
   if (type == "tandem_msgs::msg::dds_::BodyCapsules_") {
     const auto& m = as<tandem_msgs_msg_dds__BodyCapsules_>(s);
-    return json{{"header", j(m.header)}, {"a", arr(m.a)},         {"b", arr(m.b)},
+    return json{{"header", j(m.header)},   {"a", arr(m.a)},         {"b", arr(m.b)},
                 {"radius", arr(m.radius)}, {"valid", arr(m.valid)}, {"known", m.known}};
   }
   if (type == "tandem_msgs::msg::dds_::SafetyStatus_") {
     const auto& m = as<tandem_msgs_msg_dds__SafetyStatus_>(s);
-    return json{{"header", j(m.header)},         {"clearance", m.clearance},
-                {"safety_distance", m.safety_distance}, {"speed_scale", m.speed_scale},
-                {"person_known", m.person_known},   {"protective_stop", m.protective_stop}};
+    return json{{"header", j(m.header)},
+                {"clearance", m.clearance},
+                {"safety_distance", m.safety_distance},
+                {"speed_scale", m.speed_scale},
+                {"person_known", m.person_known},
+                {"protective_stop", m.protective_stop}};
   }
   if (type == "tandem_msgs::msg::dds_::IntentionDecision_") {
     const auto& m = as<tandem_msgs_msg_dds__IntentionDecision_>(s);
-    return json{{"header", j(m.header)}, {"target", m.target}, {"probability", m.probability},
-                {"pause", m.pause},      {"handover", m.handover}};
+    return json{{"header", j(m.header)},
+                {"target", m.target},
+                {"probability", m.probability},
+                {"pause", m.pause},
+                {"handover", m.handover}};
   }
   if (type == "tandem_msgs::msg::dds_::TaskEvent_") {
     const auto& m = as<tandem_msgs_msg_dds__TaskEvent_>(s);
-    return json{{"header", j(m.header)}, {"task", str(m.task)}, {"worker", str(m.worker)}, {"kind", m.kind}};
+    return json{{"header", j(m.header)},
+                {"task", str(m.task)},
+                {"worker", str(m.worker)},
+                {"kind", m.kind}};
   }
   const auto entry = [](const tandem_msgs_msg_dds__ScheduleEntry_& e) {
-    return json{{"task", str(e.task)}, {"worker", str(e.worker)}, {"start", e.start}, {"end", e.end}};
+    return json{
+        {"task", str(e.task)}, {"worker", str(e.worker)}, {"start", e.start}, {"end", e.end}};
   };
-  if (type == "tandem_msgs::msg::dds_::ScheduleEntry_") return entry(as<tandem_msgs_msg_dds__ScheduleEntry_>(s));
+  if (type == "tandem_msgs::msg::dds_::ScheduleEntry_")
+    return entry(as<tandem_msgs_msg_dds__ScheduleEntry_>(s));
   if (type == "tandem_msgs::msg::dds_::Schedule_") {
     const auto& m = as<tandem_msgs_msg_dds__Schedule_>(s);
     json entries = json::array();
-    for (std::uint32_t i = 0; i < m.entries._length; ++i) entries.push_back(entry(m.entries._buffer[i]));
+    for (std::uint32_t i = 0; i < m.entries._length; ++i)
+      entries.push_back(entry(m.entries._buffer[i]));
     return json{{"header", j(m.header)}, {"revision", m.revision}, {"entries", entries}};
   }
   return std::nullopt;

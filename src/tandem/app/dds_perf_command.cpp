@@ -119,7 +119,9 @@ struct StreamStats {
     std::sort(latency_us.begin(), latency_us.end());
     const auto q = [&](double p) {
       if (latency_us.empty()) return 0.0;
-      const auto k = static_cast<std::size_t>(std::ceil(p * static_cast<double>(latency_us.size()))) - (p > 0 ? 1 : 0);
+      const auto k =
+          static_cast<std::size_t>(std::ceil(p * static_cast<double>(latency_us.size()))) -
+          (p > 0 ? 1 : 0);
       return latency_us[std::min(k, latency_us.size() - 1)];
     };
     const auto received = static_cast<std::uint64_t>(latency_us.size());
@@ -181,7 +183,8 @@ int run_sub(const PerfCli& c) {
   skeleton.wake();
   tj.join();
   ts.join();
-  std::cout << nlohmann::json{{"joint_states", js.to_json()}, {"skeleton", sk.to_json()}}.dump() << std::endl;
+  std::cout << nlohmann::json{{"joint_states", js.to_json()}, {"skeleton", sk.to_json()}}.dump()
+            << std::endl;
   return 0;
 }
 
@@ -195,8 +198,10 @@ int run_pub(const PerfCli& c) {
     dup2(fds[1], 1);
     close(fds[0]);
     const std::string self = "/proc/self/exe";
-    std::vector<std::string> args = {self,     "dds-perf",          "--role", "sub", "--domain",
-                                     std::to_string(c.domain), "--seconds", fmt::format("{}", c.seconds)};
+    std::vector<std::string> args = {self,        "dds-perf",
+                                     "--role",    "sub",
+                                     "--domain",  std::to_string(c.domain),
+                                     "--seconds", fmt::format("{}", c.seconds)};
     if (c.reliable) args.push_back("--reliable");
     if (!c.config.empty()) {
       args.push_back("--dds-config");
@@ -303,7 +308,8 @@ int run_pub(const PerfCli& c) {
       {"seconds", c.seconds},
       {"rate_hz", c.rate},
       {"skeleton_rate_hz", c.skeleton_rate},
-      {"qos", c.reliable ? "reliable, keep last 1000" : "best effort (writer keep last 1, reader keep last 100)"},
+      {"qos", c.reliable ? "reliable, keep last 1000"
+                         : "best effort (writer keep last 1, reader keep last 100)"},
       {"domain", c.domain},
       {"streams", sub},
       {"executor",
@@ -318,20 +324,24 @@ int run_pub(const PerfCli& c) {
     std::cout << j.dump() << std::endl;
     return 0;
   }
-  std::cout << fmt::format("dds-perf: {:g} s, JointState at {:g} Hz and SkeletonFused at {:g} Hz over loopback, {}\n",
-                           c.seconds, c.rate, c.skeleton_rate, j["qos"].get<std::string>());
+  std::cout << fmt::format(
+      "dds-perf: {:g} s, JointState at {:g} Hz and SkeletonFused at {:g} Hz over loopback, {}\n",
+      c.seconds, c.rate, c.skeleton_rate, j["qos"].get<std::string>());
   for (const char* name : {"joint_states", "skeleton"}) {
     const auto& s = sub[name];
     std::cout << fmt::format(
-        "  {:<13} sent {:>7} received {:>7} lost {:>5}  latency p50 {:.0f} us, p90 {:.0f} us, p99 {:.0f} us, max {:.0f} us\n",
-        name, s["sent"].get<std::int64_t>(), s["received"].get<std::int64_t>(), s["lost"].get<std::int64_t>(),
-        s["latency_us"]["p50"].get<double>(), s["latency_us"]["p90"].get<double>(),
-        s["latency_us"]["p99"].get<double>(), s["latency_us"]["max"].get<double>());
+        "  {:<13} sent {:>7} received {:>7} lost {:>5}  latency p50 {:.0f} us, p90 {:.0f} us, p99 "
+        "{:.0f} us, max {:.0f} us\n",
+        name, s["sent"].get<std::int64_t>(), s["received"].get<std::int64_t>(),
+        s["lost"].get<std::int64_t>(), s["latency_us"]["p50"].get<double>(),
+        s["latency_us"]["p90"].get<double>(), s["latency_us"]["p99"].get<double>(),
+        s["latency_us"]["max"].get<double>());
   }
-  std::cout << fmt::format("  executor: {} periods, {} overruns, lateness p99 {:.0f} us, max {:.0f} us (SCHED_FIFO {}, mlockall {})\n",
-                           exec.periods(), exec.overruns(), us(exec.jitter().quantile(0.99)),
-                           us(exec.jitter().max()), exec.setup().fifo ? "yes" : "no",
-                           exec.setup().memory_locked ? "yes" : "no");
+  std::cout << fmt::format(
+      "  executor: {} periods, {} overruns, lateness p99 {:.0f} us, max {:.0f} us (SCHED_FIFO {}, "
+      "mlockall {})\n",
+      exec.periods(), exec.overruns(), us(exec.jitter().quantile(0.99)), us(exec.jitter().max()),
+      exec.setup().fifo ? "yes" : "no", exec.setup().memory_locked ? "yes" : "no");
   return 0;
 }
 
@@ -344,12 +354,22 @@ void add_dds_perf_command(CLI::App& cli) {
       "measure the cell's DDS streaming over loopback: JointState from the 1 kHz executor and a\n"
       "30 Hz skeleton to a second process; losses and latency p50/p99 (compare with ddsperf;\n"
       "docs/distribution.md)");
-  c.cmd->add_option("--seconds", c.seconds, "how long to stream, s")->capture_default_str()->check(CLI::Range(0.5, 86400.0));
-  c.cmd->add_option("--rate", c.rate, "JointState rate (the executor's), Hz")->capture_default_str()->check(CLI::Range(1.0, 10000.0));
-  c.cmd->add_option("--skeleton-rate", c.skeleton_rate, "skeleton rate, Hz")->capture_default_str()->check(CLI::Range(1.0, 1000.0));
-  c.cmd->add_flag("--reliable", c.reliable, "reliable streams (keep last 1000) instead of the state QoS");
-  c.cmd->add_option("--domain", c.domain, "DDS domain id")->capture_default_str()->check(CLI::Range(0, 232));
-  c.cmd->add_option("--dds-config", c.config, "Cyclone DDS XML configuration (default: the loopback one)");
+  c.cmd->add_option("--seconds", c.seconds, "how long to stream, s")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 86400.0));
+  c.cmd->add_option("--rate", c.rate, "JointState rate (the executor's), Hz")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 10000.0));
+  c.cmd->add_option("--skeleton-rate", c.skeleton_rate, "skeleton rate, Hz")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 1000.0));
+  c.cmd->add_flag("--reliable", c.reliable,
+                  "reliable streams (keep last 1000) instead of the state QoS");
+  c.cmd->add_option("--domain", c.domain, "DDS domain id")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 232));
+  c.cmd->add_option("--dds-config", c.config,
+                    "Cyclone DDS XML configuration (default: the loopback one)");
   c.cmd->add_option("--fifo-priority", c.fifo_priority, "SCHED_FIFO priority of the loop (0: none)")
       ->capture_default_str()
       ->check(CLI::Range(0, 99));

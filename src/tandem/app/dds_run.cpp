@@ -13,7 +13,8 @@ namespace tandem::app {
 namespace {
 runtime::DdsParams dds_params(const Scenario& s, const DdsRunOptions& o) {
   if (s.type == "scheduling")
-    throw ConfigError("--dds", "scenario type", s.type, "a scenario with a robot loop (not scheduling)");
+    throw ConfigError("--dds", "scenario type", s.type,
+                      "a scenario with a robot loop (not scheduling)");
   if (!(o.rate > 0.0)) throw ConfigError("--dds-rate", "rate", fmt::format("{}", o.rate), "> 0 Hz");
   runtime::DdsParams p;
   p.domain_id = o.domain ? *o.domain : runtime::domain_id_from_env();
@@ -22,7 +23,8 @@ runtime::DdsParams dds_params(const Scenario& s, const DdsRunOptions& o) {
 }
 
 Pose flange_to_tcp(const Scenario& s) {
-  return s.robot_description.flange_to_tool_mount() * (s.tool_description ? s.tool_description->tcp : Pose());
+  return s.robot_description.flange_to_tool_mount() *
+         (s.tool_description ? s.tool_description->tcp : Pose());
 }
 
 runtime::CellStatePublisherParams publisher_params(const Scenario& s) {
@@ -46,19 +48,17 @@ void DdsRunPublisher::wait_for_readers() const {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_timeout_);
   while (publisher_.joint_states().matched() < static_cast<std::uint32_t>(wait_readers_)) {
     if (std::chrono::steady_clock::now() > end)
-      throw std::runtime_error(fmt::format("--dds-wait-readers: {} of {} readers of rt/joint_states within {:g} s",
-                                           publisher_.joint_states().matched(), wait_readers_, wait_timeout_));
+      throw std::runtime_error(
+          fmt::format("--dds-wait-readers: {} of {} readers of rt/joint_states within {:g} s",
+                      publisher_.joint_states().matched(), wait_readers_, wait_timeout_));
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }
 
 nlohmann::json DdsRunPublisher::summary() const {
-  return {{"domain", participant_.domain_id()},
-          {"rate_hz", rate_},
-          {"states_pushed", publisher_.pushed()},
-          {"states_published", publisher_.published()},
-          {"states_dropped", publisher_.dropped()},
-          {"write_errors", publisher_.write_errors()}};
+  return {{"domain", participant_.domain_id()},     {"rate_hz", rate_},
+          {"states_pushed", publisher_.pushed()},   {"states_published", publisher_.published()},
+          {"states_dropped", publisher_.dropped()}, {"write_errors", publisher_.write_errors()}};
 }
 
 }  // namespace tandem::app

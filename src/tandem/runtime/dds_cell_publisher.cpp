@@ -4,15 +4,18 @@
 
 namespace tandem::runtime {
 
-CellStatePublisher::CellStatePublisher(const DdsParticipant& participant, const CellStatePublisherParams& p)
+CellStatePublisher::CellStatePublisher(const DdsParticipant& participant,
+                                       const CellStatePublisherParams& p)
     : p_(p),
       encoder_(p.joint_names),
       joints_(participant, sensor_msgs_msg_dds__JointState__desc, "rt/joint_states", p.qos),
-      wrench_(participant, geometry_msgs_msg_dds__WrenchStamped__desc, "rt/ft_sensor/wrench", p.qos),
+      wrench_(participant, geometry_msgs_msg_dds__WrenchStamped__desc, "rt/ft_sensor/wrench",
+              p.qos),
       pose_(participant, geometry_msgs_msg_dds__PoseStamped__desc, "rt/tcp_pose", p.qos),
       ring_(p.queue) {
   if (p.clock)
-    clock_ = std::make_unique<DdsWriter>(participant, rosgraph_msgs_msg_dds__Clock__desc, "rt/clock", p.qos);
+    clock_ = std::make_unique<DdsWriter>(participant, rosgraph_msgs_msg_dds__Clock__desc,
+                                         "rt/clock", p.qos);
   thread_ = std::thread([this] { run(); });
 }
 

@@ -34,11 +34,11 @@ struct CellState {
 };
 
 struct CellStatePublisherParams {
-  std::vector<std::string> joint_names;  ///< one per joint, the robot description's
-  std::string base_frame = "base_link";  ///< frame_id of rt/tcp_pose
+  std::vector<std::string> joint_names;    ///< one per joint, the robot description's
+  std::string base_frame = "base_link";    ///< frame_id of rt/tcp_pose
   std::string sensor_frame = "ft_sensor";  ///< frame_id of rt/ft_sensor/wrench
-  bool clock = true;                     ///< publish rt/clock (simulation's cell clock)
-  std::size_t queue = 64;                ///< states waiting for the publisher, >= 1
+  bool clock = true;                       ///< publish rt/clock (simulation's cell clock)
+  std::size_t queue = 64;                  ///< states waiting for the publisher, >= 1
   /// QoS of the four topics; the cell's is DdsQosSpec::state() (a measurement of reliable
   /// delivery sets reliable with a deeper history).
   DdsQosSpec qos = DdsQosSpec::state();

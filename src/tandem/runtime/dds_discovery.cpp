@@ -62,10 +62,12 @@ void DdsDiscovery::take(dds_entity_t reader, bool writer) {
       dds_reliability_kind_t rel;
       dds_duration_t blocking;
       if (e->qos != nullptr && dds_qget_reliability(e->qos, &rel, &blocking))
-        info.reliability = rel == DDS_RELIABILITY_RELIABLE ? DdsReliability::reliable : DdsReliability::best_effort;
+        info.reliability = rel == DDS_RELIABILITY_RELIABLE ? DdsReliability::reliable
+                                                           : DdsReliability::best_effort;
       dds_durability_kind_t dur;
       if (e->qos != nullptr && dds_qget_durability(e->qos, &dur))
-        info.durability = dur == DDS_DURABILITY_VOLATILE ? DdsDurability::volatile_ : DdsDurability::transient_local;
+        info.durability = dur == DDS_DURABILITY_VOLATILE ? DdsDurability::volatile_
+                                                         : DdsDurability::transient_local;
       if (it != keys_.end()) {
         endpoints_[static_cast<std::size_t>(it - keys_.begin())] = info;
       } else {
@@ -83,7 +85,8 @@ void DdsDiscovery::update(double seconds) {
   for (;;) {
     take(publications_.get(), true);
     take(subscriptions_.get(), false);
-    const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+    const double left =
+        std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
     if (left <= 0.0) return;
     dds_waitset_wait(waitset_.get(), nullptr, 0, static_cast<dds_duration_t>(left * 1e9));
   }
@@ -94,7 +97,8 @@ std::vector<DdsTopicInfo> DdsDiscovery::topics() const {
   for (const DdsEndpointInfo& e : endpoints_) {
     DdsTopicInfo& t = by_name[e.topic];
     t.topic = e.topic;
-    if (std::find(t.types.begin(), t.types.end(), e.type) == t.types.end()) t.types.push_back(e.type);
+    if (std::find(t.types.begin(), t.types.end(), e.type) == t.types.end())
+      t.types.push_back(e.type);
     (e.writer ? t.writers : t.readers) += 1;
   }
   std::vector<DdsTopicInfo> out;
@@ -102,12 +106,14 @@ std::vector<DdsTopicInfo> DdsDiscovery::topics() const {
   return out;
 }
 
-std::optional<DdsEndpointInfo> DdsDiscovery::wait_for_writer(const std::string& topic, double seconds) {
+std::optional<DdsEndpointInfo> DdsDiscovery::wait_for_writer(const std::string& topic,
+                                                             double seconds) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   for (;;) {
     for (const DdsEndpointInfo& e : endpoints_)
       if (e.writer && e.topic == topic) return e;
-    const double left = std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
+    const double left =
+        std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
     if (left <= 0.0) return std::nullopt;
     update(std::min(left, 0.05));
   }

@@ -5,7 +5,8 @@
 namespace tandem::runtime {
 
 namespace {
-DdsEntity make_topic(const DdsParticipant& p, const dds_topic_descriptor_t& type, const std::string& name) {
+DdsEntity make_topic(const DdsParticipant& p, const dds_topic_descriptor_t& type,
+                     const std::string& name) {
   return DdsEntity(dds_check(dds_create_topic(p.handle(), &type, name.c_str(), nullptr, nullptr),
                              ("topic " + name).c_str()));
 }
@@ -15,8 +16,9 @@ DdsWriter::DdsWriter(const DdsParticipant& participant, const dds_topic_descript
                      const std::string& name, const DdsQosSpec& qos_spec)
     : topic_(make_topic(participant, type, name)) {
   const DdsQos qos(qos_spec);
-  writer_ = DdsEntity(dds_check(dds_create_writer(participant.handle(), topic_.get(), qos.get(), nullptr),
-                                ("writer of " + name).c_str()));
+  writer_ =
+      DdsEntity(dds_check(dds_create_writer(participant.handle(), topic_.get(), qos.get(), nullptr),
+                          ("writer of " + name).c_str()));
 }
 
 bool DdsWriter::write(const void* sample) noexcept {
@@ -38,9 +40,11 @@ DdsReader::DdsReader(const DdsParticipant& participant, const dds_topic_descript
                      const std::string& name, const DdsQosSpec& qos_spec)
     : topic_(make_topic(participant, type, name)) {
   const DdsQos qos(qos_spec);
-  reader_ = DdsEntity(dds_check(dds_create_reader(participant.handle(), topic_.get(), qos.get(), nullptr),
-                                ("reader of " + name).c_str()));
-  readcond_ = DdsEntity(dds_check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE), "read condition"));
+  reader_ =
+      DdsEntity(dds_check(dds_create_reader(participant.handle(), topic_.get(), qos.get(), nullptr),
+                          ("reader of " + name).c_str()));
+  readcond_ = DdsEntity(
+      dds_check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE), "read condition"));
   guard_ = DdsEntity(dds_check(dds_create_guardcondition(participant.handle()), "guard condition"));
   waitset_ = DdsEntity(dds_check(dds_create_waitset(participant.handle()), "waitset"));
   dds_check(dds_waitset_attach(waitset_.get(), readcond_.get(), 0), "waitset attach");

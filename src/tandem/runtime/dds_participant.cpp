@@ -30,7 +30,9 @@ std::map<int, dds_entity_t>& domains() {
 }
 }  // namespace
 
-fs::path loopback_config() { return model::data_dir() / "interfaces" / "cyclonedds" / "loopback.xml"; }
+fs::path loopback_config() {
+  return model::data_dir() / "interfaces" / "cyclonedds" / "loopback.xml";
+}
 
 int domain_id_from_env() {
   const char* env = std::getenv("ROS_DOMAIN_ID");
@@ -38,7 +40,8 @@ int domain_id_from_env() {
   char* end = nullptr;
   const long v = std::strtol(env, &end, 10);
   if (*end != '\0' || v < 0 || v > kMaxDomainId)
-    throw ConfigError("environment", "ROS_DOMAIN_ID", env, fmt::format("an integer 0..{}", kMaxDomainId));
+    throw ConfigError("environment", "ROS_DOMAIN_ID", env,
+                      fmt::format("an integer 0..{}", kMaxDomainId));
   return static_cast<int>(v);
 }
 
@@ -63,7 +66,8 @@ void DdsEntity::reset() noexcept {
 
 DdsParticipant::DdsParticipant(const DdsParams& p) : domain_id_(p.domain_id) {
   if (p.domain_id < 0 || p.domain_id > kMaxDomainId)
-    throw ConfigError("", "domain id", std::to_string(p.domain_id), fmt::format("0..{}", kMaxDomainId));
+    throw ConfigError("", "domain id", std::to_string(p.domain_id),
+                      fmt::format("0..{}", kMaxDomainId));
   fs::path file = p.config;
   const char* env = std::getenv("CYCLONEDDS_URI");
   const bool use_env = file.empty() && env != nullptr && *env != '\0';
@@ -81,18 +85,21 @@ DdsParticipant::DdsParticipant(const DdsParams& p) : domain_id_(p.domain_id) {
     const std::lock_guard<std::mutex> lock(domains_mutex());
     if (!use_env && domains().count(p.domain_id) == 0) {
       const std::string uri = "file://" + file.string();
-      const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(p.domain_id), uri.c_str());
+      const dds_entity_t d =
+          dds_create_domain(static_cast<dds_domainid_t>(p.domain_id), uri.c_str());
       // PRECONDITION_NOT_MET: the domain exists already (created by a participant without us).
       if (d < 0 && d != DDS_RETCODE_PRECONDITION_NOT_MET)
-        throw std::runtime_error(fmt::format("Cyclone DDS refused the configuration {} for domain {}: {}",
-                                             file.string(), p.domain_id, dds_strretcode(d)));
+        throw std::runtime_error(
+            fmt::format("Cyclone DDS refused the configuration {} for domain {}: {}", file.string(),
+                        p.domain_id, dds_strretcode(d)));
       domains()[p.domain_id] = d;
     }
   }
-  const dds_entity_t e = dds_create_participant(static_cast<dds_domainid_t>(p.domain_id), nullptr, nullptr);
+  const dds_entity_t e =
+      dds_create_participant(static_cast<dds_domainid_t>(p.domain_id), nullptr, nullptr);
   if (e < 0)
-    throw std::runtime_error(fmt::format("Cyclone DDS: no participant on domain {} ({}): {}", p.domain_id,
-                                         config_, dds_strretcode(e)));
+    throw std::runtime_error(fmt::format("Cyclone DDS: no participant on domain {} ({}): {}",
+                                         p.domain_id, config_, dds_strretcode(e)));
   participant_ = DdsEntity(e);
 }
 

@@ -13,14 +13,15 @@ DdsQos::DdsQos(const DdsQosSpec& spec) : q_(dds_create_qos()) {
   // this long before the write fails.
   dds_qset_reliability(q_,
                        spec.reliability == DdsReliability::reliable ? DDS_RELIABILITY_RELIABLE
-                                                                     : DDS_RELIABILITY_BEST_EFFORT,
+                                                                    : DDS_RELIABILITY_BEST_EFFORT,
                        DDS_MSECS(100));
   dds_qset_durability(q_, spec.durability == DdsDurability::transient_local
                               ? DDS_DURABILITY_TRANSIENT_LOCAL
                               : DDS_DURABILITY_VOLATILE);
   dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, spec.depth);
   if (spec.lease > 0.0)
-    dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC, static_cast<dds_duration_t>(spec.lease * 1e9));
+    dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC,
+                        static_cast<dds_duration_t>(spec.lease * 1e9));
 }
 
 DdsQos::~DdsQos() { dds_delete_qos(q_); }

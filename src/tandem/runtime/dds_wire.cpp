@@ -27,10 +27,14 @@ bool unit(const geometry_msgs_msg_dds__Quaternion_& q) noexcept {
 }
 Vec3 vec(const geometry_msgs_msg_dds__Vector3_& v) noexcept { return {v.x, v.y, v.z}; }
 Vec3 vec(const geometry_msgs_msg_dds__Point_& v) noexcept { return {v.x, v.y, v.z}; }
-Quat quat(const geometry_msgs_msg_dds__Quaternion_& q) noexcept { return Quat(q.w, q.x, q.y, q.z).normalized(); }
+Quat quat(const geometry_msgs_msg_dds__Quaternion_& q) noexcept {
+  return Quat(q.w, q.x, q.y, q.z).normalized();
+}
 geometry_msgs_msg_dds__Vector3_ wire_vec(const Vec3& v) noexcept { return {v.x(), v.y(), v.z()}; }
 geometry_msgs_msg_dds__Point_ wire_point(const Vec3& v) noexcept { return {v.x(), v.y(), v.z()}; }
-geometry_msgs_msg_dds__Quaternion_ wire_quat(const Quat& q) noexcept { return {q.x(), q.y(), q.z(), q.w()}; }
+geometry_msgs_msg_dds__Quaternion_ wire_quat(const Quat& q) noexcept {
+  return {q.x(), q.y(), q.z(), q.w()};
+}
 // The C structs take char*; Cyclone's write only reads it.
 char* c_str(const std::string& s) noexcept { return const_cast<char*>(s.c_str()); }
 }  // namespace
@@ -53,12 +57,18 @@ double from_ros_time(const builtin_interfaces_msg_dds__Time_& t) noexcept {
 
 const char* to_string(WireCheck c) noexcept {
   switch (c) {
-    case WireCheck::ok: return "ok";
-    case WireCheck::wrong_sizes: return "wrong_sizes";
-    case WireCheck::too_many_joints: return "too_many_joints";
-    case WireCheck::not_finite: return "not_finite";
-    case WireCheck::bad_stamp: return "bad_stamp";
-    case WireCheck::bad_quaternion: return "bad_quaternion";
+    case WireCheck::ok:
+      return "ok";
+    case WireCheck::wrong_sizes:
+      return "wrong_sizes";
+    case WireCheck::too_many_joints:
+      return "too_many_joints";
+    case WireCheck::not_finite:
+      return "not_finite";
+    case WireCheck::bad_stamp:
+      return "bad_stamp";
+    case WireCheck::bad_quaternion:
+      return "bad_quaternion";
   }
   return "unknown";
 }
@@ -135,9 +145,11 @@ JointStateEncoder::JointStateEncoder(std::vector<std::string> names, std::string
   msg_.effort = {n, 0, effort_.data(), false};
 }
 
-const sensor_msgs_msg_dds__JointState_& JointStateEncoder::encode(const JointStateSample& s) noexcept {
+const sensor_msgs_msg_dds__JointState_& JointStateEncoder::encode(
+    const JointStateSample& s) noexcept {
   const auto n = static_cast<std::uint32_t>(names_.size());
-  const auto fill = [n](const JointVec& v, std::array<double, kMaxJoints>& buf, dds_sequence_double& seq) {
+  const auto fill = [n](const JointVec& v, std::array<double, kMaxJoints>& buf,
+                        dds_sequence_double& seq) {
     const auto len = std::min<std::uint32_t>(n, static_cast<std::uint32_t>(v.size()));
     for (std::uint32_t i = 0; i < len; ++i) buf[i] = v[i];
     seq._length = len;
@@ -153,15 +165,19 @@ std_msgs_msg_dds__Header_ make_header(double stamp, const std::string& frame_id)
   return {to_ros_time(stamp), c_str(frame_id)};
 }
 
-geometry_msgs_msg_dds__WrenchStamped_ encode(const WrenchSample& s, const std::string& frame_id) noexcept {
+geometry_msgs_msg_dds__WrenchStamped_ encode(const WrenchSample& s,
+                                             const std::string& frame_id) noexcept {
   return {make_header(s.stamp, frame_id), {wire_vec(s.wrench.force), wire_vec(s.wrench.torque)}};
 }
 
-geometry_msgs_msg_dds__PoseStamped_ encode(const PoseSample& s, const std::string& frame_id) noexcept {
-  return {make_header(s.stamp, frame_id), {wire_point(s.pose.position), wire_quat(s.pose.orientation)}};
+geometry_msgs_msg_dds__PoseStamped_ encode(const PoseSample& s,
+                                           const std::string& frame_id) noexcept {
+  return {make_header(s.stamp, frame_id),
+          {wire_point(s.pose.position), wire_quat(s.pose.orientation)}};
 }
 
-tandem_msgs_msg_dds__SkeletonFused_ encode(const SkeletonSample& s, const std::string& frame_id) noexcept {
+tandem_msgs_msg_dds__SkeletonFused_ encode(const SkeletonSample& s,
+                                           const std::string& frame_id) noexcept {
   tandem_msgs_msg_dds__SkeletonFused_ w{};
   w.header = make_header(s.stamp, frame_id);
   for (int j = 0; j < model::kSkeletonJoints; ++j) {

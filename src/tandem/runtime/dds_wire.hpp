@@ -15,9 +15,9 @@
 #include "geometry_msgs.h"
 #include "rosgraph_msgs.h"
 #include "sensor_msgs.h"
-#include "tandem_msgs.h"
 #include "tandem/core/types.hpp"
 #include "tandem/model/skeleton.hpp"
+#include "tandem_msgs.h"
 
 namespace tandem::runtime {
 
@@ -60,11 +60,11 @@ struct SkeletonSample {
 /// Why a received sample was refused.
 enum class WireCheck : std::uint8_t {
   ok,
-  wrong_sizes,     ///< a sequence's length disagrees with the others (or names)
-  too_many_joints, ///< more than kMaxJoints
-  not_finite,      ///< a NaN or Inf value
-  bad_stamp,       ///< nanosec >= 1e9
-  bad_quaternion,  ///< an orientation far from unit length
+  wrong_sizes,      ///< a sequence's length disagrees with the others (or names)
+  too_many_joints,  ///< more than kMaxJoints
+  not_finite,       ///< a NaN or Inf value
+  bad_stamp,        ///< nanosec >= 1e9
+  bad_quaternion,   ///< an orientation far from unit length
 };
 const char* to_string(WireCheck c) noexcept;
 
@@ -101,9 +101,12 @@ class JointStateEncoder {
 
 /// Header with the stamp and a frame id that must outlive the returned struct.
 std_msgs_msg_dds__Header_ make_header(double stamp, const std::string& frame_id) noexcept;
-geometry_msgs_msg_dds__WrenchStamped_ encode(const WrenchSample& s, const std::string& frame_id) noexcept;
-geometry_msgs_msg_dds__PoseStamped_ encode(const PoseSample& s, const std::string& frame_id) noexcept;
-tandem_msgs_msg_dds__SkeletonFused_ encode(const SkeletonSample& s, const std::string& frame_id) noexcept;
+geometry_msgs_msg_dds__WrenchStamped_ encode(const WrenchSample& s,
+                                             const std::string& frame_id) noexcept;
+geometry_msgs_msg_dds__PoseStamped_ encode(const PoseSample& s,
+                                           const std::string& frame_id) noexcept;
+tandem_msgs_msg_dds__SkeletonFused_ encode(const SkeletonSample& s,
+                                           const std::string& frame_id) noexcept;
 rosgraph_msgs_msg_dds__Clock_ encode_clock(double t) noexcept;
 
 }  // namespace tandem::runtime

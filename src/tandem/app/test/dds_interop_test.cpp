@@ -95,9 +95,10 @@ std::string text(const fs::path& p) {
 
 class DdsInterop : public test::CliFixture {
  protected:
-  std::vector<std::string> peer(const std::string& mode, const std::string& what, int domain, int count) const {
-    return {TANDEM_FASTDDS_PEER, mode, what, "--domain", std::to_string(domain), "--count", std::to_string(count),
-            "--timeout", "20"};
+  std::vector<std::string> peer(const std::string& mode, const std::string& what, int domain,
+                                int count) const {
+    return {TANDEM_FASTDDS_PEER,   mode,        what, "--domain", std::to_string(domain), "--count",
+            std::to_string(count), "--timeout", "20"};
   }
 };
 
@@ -116,7 +117,8 @@ runtime::CellState state(int k) {
   return s;
 }
 int index_of(const json& header) {
-  const double t = header["stamp"]["sec"].get<double>() + 1e-9 * header["stamp"]["nanosec"].get<double>();
+  const double t =
+      header["stamp"]["sec"].get<double>() + 1e-9 * header["stamp"]["nanosec"].get<double>();
   return static_cast<int>(std::lround(t / 0.01));
 }
 
@@ -170,7 +172,8 @@ TEST_F(DdsInterop, FastDdsDecodesTandemsJointStatesAndWrenches) {
 }
 
 TEST_F(DdsInterop, TandemEchoPrintsAFastDdsPublishersJointStates) {
-  Child echo({TANDEM_BINARY, "echo", "/joint_states", "--domain", "141", "--count", "5", "--timeout", "20"},
+  Child echo({TANDEM_BINARY, "echo", "/joint_states", "--domain", "141", "--count", "5",
+              "--timeout", "20"},
              dir_ / "echo.out", dir_ / "echo.err");
   Child pub(peer("pub", "joint_states", 141, 30), dir_ / "pub.out", dir_ / "pub.err");
   ASSERT_EQ(echo.wait(25), 0) << text(dir_ / "echo.err");
@@ -197,17 +200,20 @@ TEST_F(DdsInterop, TandemEchoPrintsAFastDdsPublishersJointStates) {
 
 TEST_F(DdsInterop, TandemRunDdsReachesAFastDdsReader) {
   Child joints(peer("sub", "joint_states", 142, 20), dir_ / "joints.out", dir_ / "joints.err");
-  const auto r = test::run_tandem("run '" + (model::data_dir() / "scenarios" / "demo.yaml").string() +
-                                      "' --duration 4 --json --out runs --dds --dds-domain 142"
-                                      " --dds-wait-readers 1",
-                                  dir_);
+  const auto r =
+      test::run_tandem("run '" + (model::data_dir() / "scenarios" / "demo.yaml").string() +
+                           "' --duration 4 --json --out runs --dds --dds-domain 142"
+                           " --dds-wait-readers 1",
+                       dir_);
   ASSERT_EQ(r.code, 0) << r.err;
   ASSERT_EQ(joints.wait(20), 0) << text(dir_ / "joints.err");
   const json summary = json::parse(r.out);
   // 4 s of cell time at 100 Hz: 400 states pushed, each published or dropped (a queue of 256:
   // drops only if the publisher thread starves for a long while on a loaded machine).
   EXPECT_EQ(summary["dds"]["states_pushed"], 400);
-  EXPECT_EQ(summary["dds"]["states_published"].get<int>() + summary["dds"]["states_dropped"].get<int>(), 400);
+  EXPECT_EQ(
+      summary["dds"]["states_published"].get<int>() + summary["dds"]["states_dropped"].get<int>(),
+      400);
   EXPECT_EQ(summary["dds"]["write_errors"], 0);
   const auto js = json_lines(dir_ / "joints.out");
   ASSERT_EQ(js.size(), 20u);
@@ -215,7 +221,8 @@ TEST_F(DdsInterop, TandemRunDdsReachesAFastDdsReader) {
   for (const json& m : js) {
     EXPECT_EQ(m["name"].size(), 6u);  // the UR5's joints
     EXPECT_EQ(m["position"].size(), 6u);
-    const double t = m["header"]["stamp"]["sec"].get<double>() + 1e-9 * m["header"]["stamp"]["nanosec"].get<double>();
+    const double t = m["header"]["stamp"]["sec"].get<double>() +
+                     1e-9 * m["header"]["stamp"]["nanosec"].get<double>();
     EXPECT_GT(t, last);  // cell time, increasing
     EXPECT_LE(t, 4.0);
     last = t;
@@ -241,7 +248,8 @@ TEST_F(DdsInterop, TandemTopicsListsWhatIsPublishedWithItsRos2Type) {
   EXPECT_EQ(by_name["rt/joint_states"]["readers"], 0);
   EXPECT_EQ(by_name["rt/joint_states"]["ros_name"], "/joint_states");
   EXPECT_EQ(by_name["rt/clock"]["types"], json({"rosgraph_msgs::msg::dds_::Clock_"}));
-  EXPECT_EQ(by_name["rt/ft_sensor/wrench"]["types"], json({"geometry_msgs::msg::dds_::WrenchStamped_"}));
+  EXPECT_EQ(by_name["rt/ft_sensor/wrench"]["types"],
+            json({"geometry_msgs::msg::dds_::WrenchStamped_"}));
   EXPECT_EQ(by_name.count("DCPSPublication"), 0u);  // the asking process's own discovery readers
 }
 

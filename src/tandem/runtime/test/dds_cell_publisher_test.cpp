@@ -78,18 +78,22 @@ TEST(DdsCellPublisher, MalformedJointStatesAreDroppedAndCounted) {
   DdsQosSpec reliable = DdsQosSpec::state();
   reliable.reliability = DdsReliability::reliable;
   reliable.depth = 16;
-  JointStateMailbox joints(participant, sensor_msgs_msg_dds__JointState__desc, "rt/joint_states", reliable);
+  JointStateMailbox joints(participant, sensor_msgs_msg_dds__JointState__desc, "rt/joint_states",
+                           reliable);
   DdsWriter writer(participant, sensor_msgs_msg_dds__JointState__desc, "rt/joint_states", reliable);
   ASSERT_TRUE(dds_test::wait_until([&] { return writer.matched() > 0; }, 5.0));
 
   char a[] = "a", b[] = "b";
   std::vector<char*> names = {a, b};
-  std::vector<double> pos = {0.1, 0.2}, one = {0.3}, nan = {0.1, std::numeric_limits<double>::quiet_NaN()};
+  std::vector<double> pos = {0.1, 0.2}, one = {0.3},
+                      nan = {0.1, std::numeric_limits<double>::quiet_NaN()};
   const auto msg = [&](std::vector<double>& p, std::vector<double>& v) {
     sensor_msgs_msg_dds__JointState_ w{};
     w.name = {2, 2, names.data(), false};
-    w.position = {static_cast<std::uint32_t>(p.size()), static_cast<std::uint32_t>(p.size()), p.data(), false};
-    w.velocity = {static_cast<std::uint32_t>(v.size()), static_cast<std::uint32_t>(v.size()), v.data(), false};
+    w.position = {static_cast<std::uint32_t>(p.size()), static_cast<std::uint32_t>(p.size()),
+                  p.data(), false};
+    w.velocity = {static_cast<std::uint32_t>(v.size()), static_cast<std::uint32_t>(v.size()),
+                  v.data(), false};
     return w;
   };
   const auto good = msg(pos, pos), short_velocity = msg(pos, one), with_nan = msg(nan, pos),

@@ -43,14 +43,16 @@ TEST(DdsLiveliness, AKilledPublisherIsNoticedWithinItsLease) {
   if (child == 0) publish_forever();
   const DdsParticipant participant(dds_test::loopback(125));
   JointStateMailbox joints(participant, sensor_msgs_msg_dds__JointState__desc, "rt/joint_states");
-  const bool alive = dds_test::wait_until([&] { return joints.writers_alive() == 1 && joints.accepted() > 0; }, 10.0);
+  const bool alive = dds_test::wait_until(
+      [&] { return joints.writers_alive() == 1 && joints.accepted() > 0; }, 10.0);
   if (!alive) kill(child, SIGKILL);
   ASSERT_TRUE(alive);
   kill(child, SIGKILL);
   const auto killed = std::chrono::steady_clock::now();
   waitpid(child, nullptr, 0);
   ASSERT_TRUE(dds_test::wait_until([&] { return joints.writers_alive() == 0; }, 5.0));
-  const double noticed = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
+  const double noticed =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - killed).count();
   // The lease, plus Cyclone's lease-check granularity and this loop's 10 ms; not before most of
   // the lease has run (it is the lease that tells, the dead process sends nothing).
   EXPECT_LE(noticed, kLease + 0.2);

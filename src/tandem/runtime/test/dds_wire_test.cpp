@@ -20,13 +20,17 @@ namespace tandem::runtime {
 namespace dds_wire_test {
 
 TEST(DdsWire, TypeNamesAreTheRos2RmwNames) {
-  EXPECT_STREQ(sensor_msgs_msg_dds__JointState__desc.m_typename, "sensor_msgs::msg::dds_::JointState_");
+  EXPECT_STREQ(sensor_msgs_msg_dds__JointState__desc.m_typename,
+               "sensor_msgs::msg::dds_::JointState_");
   EXPECT_STREQ(geometry_msgs_msg_dds__WrenchStamped__desc.m_typename,
                "geometry_msgs::msg::dds_::WrenchStamped_");
-  EXPECT_STREQ(geometry_msgs_msg_dds__PoseStamped__desc.m_typename, "geometry_msgs::msg::dds_::PoseStamped_");
-  EXPECT_STREQ(geometry_msgs_msg_dds__TwistStamped__desc.m_typename, "geometry_msgs::msg::dds_::TwistStamped_");
+  EXPECT_STREQ(geometry_msgs_msg_dds__PoseStamped__desc.m_typename,
+               "geometry_msgs::msg::dds_::PoseStamped_");
+  EXPECT_STREQ(geometry_msgs_msg_dds__TwistStamped__desc.m_typename,
+               "geometry_msgs::msg::dds_::TwistStamped_");
   EXPECT_STREQ(rosgraph_msgs_msg_dds__Clock__desc.m_typename, "rosgraph_msgs::msg::dds_::Clock_");
-  EXPECT_STREQ(tandem_msgs_msg_dds__SkeletonFused__desc.m_typename, "tandem_msgs::msg::dds_::SkeletonFused_");
+  EXPECT_STREQ(tandem_msgs_msg_dds__SkeletonFused__desc.m_typename,
+               "tandem_msgs::msg::dds_::SkeletonFused_");
   // No key: ROS 2 topics are keyless (one instance).
   EXPECT_EQ(sensor_msgs_msg_dds__JointState__desc.m_nkeys, 0u);
 }
@@ -76,23 +80,23 @@ TEST(DdsWire, JointStateBytesAreXcdr1AsWorkedOutByHand) {
   const auto bytes = cyclone_bytes(enc.encode(s), 120);
   // Offsets are those of the payload (alignment counts from after the 4-byte header).
   const std::vector<std::uint8_t> expected = {
-      0x00, 0x01, 0x00, 0x00,  // encapsulation: CDR_LE (XCDR1, little-endian), options 0
-      0x01, 0x00, 0x00, 0x00,  //  0: stamp.sec = 1 (int32)
-      0x00, 0x65, 0xcd, 0x1d,  //  4: stamp.nanosec = 500000000 = 0x1dcd6500
-      0x05, 0x00, 0x00, 0x00,  //  8: frame_id length 5 ("base" and its NUL)
-      'b', 'a', 's', 'e', 0x00,  // 12..16
-      0x00, 0x00, 0x00,        // 17: pad to 4
-      0x02, 0x00, 0x00, 0x00,  // 20: name: 2 strings
-      0x03, 0x00, 0x00, 0x00, 'j', '1', 0x00,  // 24: "j1" (3 with NUL)
-      0x00,                    // 31: pad to 4
-      0x03, 0x00, 0x00, 0x00, 'j', '2', 0x00,  // 32: "j2"
-      0x00,                    // 39: pad to 4
-      0x02, 0x00, 0x00, 0x00,  // 40: position: 2 doubles
-      0x00, 0x00, 0x00, 0x00,  // 44: pad to 8
+      0x00, 0x01, 0x00, 0x00,        // encapsulation: CDR_LE (XCDR1, little-endian), options 0
+      0x01, 0x00, 0x00, 0x00,        //  0: stamp.sec = 1 (int32)
+      0x00, 0x65, 0xcd, 0x1d,        //  4: stamp.nanosec = 500000000 = 0x1dcd6500
+      0x05, 0x00, 0x00, 0x00,        //  8: frame_id length 5 ("base" and its NUL)
+      'b',  'a',  's',  'e',  0x00,  // 12..16
+      0x00, 0x00, 0x00,              // 17: pad to 4
+      0x02, 0x00, 0x00, 0x00,        // 20: name: 2 strings
+      0x03, 0x00, 0x00, 0x00, 'j',  '1',  0x00,        // 24: "j1" (3 with NUL)
+      0x00,                                            // 31: pad to 4
+      0x03, 0x00, 0x00, 0x00, 'j',  '2',  0x00,        // 32: "j2"
+      0x00,                                            // 39: pad to 4
+      0x02, 0x00, 0x00, 0x00,                          // 40: position: 2 doubles
+      0x00, 0x00, 0x00, 0x00,                          // 44: pad to 8
       0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xf0, 0x3f,  // 48: 1.0
       0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xe0, 0xbf,  // 56: -0.5
-      0x02, 0x00, 0x00, 0x00,  // 64: velocity: 2 doubles
-      0x00, 0x00, 0x00, 0x00,  // 68: pad to 8
+      0x02, 0x00, 0x00, 0x00,                          // 64: velocity: 2 doubles
+      0x00, 0x00, 0x00, 0x00,                          // 68: pad to 8
       0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xd0, 0x3f,  // 72: 0.25
       0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0x40,  // 80: 2.0
       0x00, 0x00, 0x00, 0x00,  // 88: effort: empty (no padding for no elements)
@@ -104,9 +108,12 @@ sensor_msgs_msg_dds__JointState_ joint_state(std::vector<double>& pos, std::vect
                                              std::vector<char*>& names) {
   sensor_msgs_msg_dds__JointState_ w{};
   w.header.stamp = {3, 5u};
-  w.name = {static_cast<std::uint32_t>(names.size()), static_cast<std::uint32_t>(names.size()), names.data(), false};
-  w.position = {static_cast<std::uint32_t>(pos.size()), static_cast<std::uint32_t>(pos.size()), pos.data(), false};
-  w.velocity = {static_cast<std::uint32_t>(vel.size()), static_cast<std::uint32_t>(vel.size()), vel.data(), false};
+  w.name = {static_cast<std::uint32_t>(names.size()), static_cast<std::uint32_t>(names.size()),
+            names.data(), false};
+  w.position = {static_cast<std::uint32_t>(pos.size()), static_cast<std::uint32_t>(pos.size()),
+                pos.data(), false};
+  w.velocity = {static_cast<std::uint32_t>(vel.size()), static_cast<std::uint32_t>(vel.size()),
+                vel.data(), false};
   return w;
 }
 
