@@ -35,6 +35,8 @@ struct CommonRunFlags {
   std::optional<double> duration;
   std::string driver = "sim";  // `run` only
   std::string robot;
+  std::optional<std::string> configs;  // `run` only, prediction_loop scenarios
+  std::optional<int> people;
 };
 
 void add_run_flags(CLI::App* cmd, CommonRunFlags& f) {
@@ -53,6 +55,8 @@ int run_one(const std::filesystem::path& file, const CommonRunFlags& f) {
   o.runs_root = f.out;
   o.seed = f.seed;
   o.duration = f.duration;
+  o.configurations = f.configs;
+  o.people = f.people;
   o.progress = !f.json;
   // Everything is loaded and validated before a folder is made or a step is taken.
   const app::Scenario s = app::with_options(app::load_scenario(file), o);
@@ -220,6 +224,11 @@ int main(int argc, char** argv) {
                   "controller over RSI, needs --robot)")
       ->capture_default_str();
   run->add_option("--robot", run_flags.robot, "HOST:PORT of the robot controller (--driver rsi)");
+  run->add_option("--configs", run_flags.configs,
+                  "prediction_loop scenarios: the configurations to run, comma-separated, from\n"
+                  "cbf (CBF only), cbf+prediction, prediction (pause policy, no barriers)");
+  run->add_option("--people", run_flags.people,
+                  "prediction_loop scenarios: the number of people (seeds cell.seed ...)");
 
   std::string id_log;
   bool id_json = false;

@@ -9,7 +9,8 @@ namespace tandem::app {
 void PathRateGovernor::update(runtime::Cycle&) noexcept {
   const double e = (source_.point().position - safety_.commanded_pose().position).norm();
   const double governor = std::clamp((stop_ - e) / (stop_ - start_), 0.0, 1.0);
-  source_.advance(governor * safety_.speed_scale());
+  const double r = governor * safety_.speed_scale();
+  source_.advance(limit_ ? std::min(r, *limit_) : r);
 }
 
 }  // namespace tandem::app

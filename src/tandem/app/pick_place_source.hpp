@@ -51,12 +51,15 @@ class SafetyStage;
 
 /// Tip-error governor times the safety stage's speed scale (SSM; 1 for the other methods):
 /// r = clamp((e_stop − e) / (e_stop − e_start), 0, 1) · scale, e the distance of the commanded
-/// tip (SafetyStage::commanded_pose, before this period's command) from the reference point.
+/// tip (SafetyStage::commanded_pose, before this period's command) from the reference point;
+/// with a `limit` (e.g. the prediction stage's reaction rate, read each period) the rate is
+/// min(r, *limit).
 class PathRateGovernor : public runtime::Stage {
  public:
   /// Distances in m; not owned: source, safety.
-  PathRateGovernor(PickPlaceSource& source, const SafetyStage& safety, double start, double stop)
-      : source_(source), safety_(safety), start_(start), stop_(stop) {}
+  PathRateGovernor(PickPlaceSource& source, const SafetyStage& safety, double start, double stop,
+                   const double* limit = nullptr)
+      : source_(source), safety_(safety), start_(start), stop_(stop), limit_(limit) {}
   const char* name() const noexcept override { return "path_rate_governor"; }
   void update(runtime::Cycle& c) noexcept override;
 
@@ -64,6 +67,7 @@ class PathRateGovernor : public runtime::Stage {
   PickPlaceSource& source_;
   const SafetyStage& safety_;
   double start_, stop_;
+  const double* limit_;
 };
 
 }  // namespace tandem::app

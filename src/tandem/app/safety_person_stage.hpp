@@ -10,7 +10,17 @@
 
 namespace tandem::app {
 
-class SafetyPersonStage : public runtime::Stage {
+/// Where a simulated person truly is this period, whoever drives them (the scripted
+/// SafetyPersonStage, the live LivePersonStage): what the cameras look at, and the truth.
+class PersonStage : public runtime::Stage {
+ public:
+  virtual const sim::HumanSource& source() const noexcept = 0;
+  virtual const sim::HumanState& state() const noexcept = 0;
+  virtual const model::SkeletonFrame& frame() const noexcept = 0;
+  virtual const model::HumanBody& body() const noexcept = 0;
+};
+
+class SafetyPersonStage final : public PersonStage {
  public:
   /// `model` (the person's true radii) must outlive the stage.
   SafetyPersonStage(const sim::HumanMotionParams& p, const model::HumanModel& model)
@@ -23,10 +33,11 @@ class SafetyPersonStage : public runtime::Stage {
   }
 
   const sim::HumanMotion& motion() const noexcept { return motion_; }
+  const sim::HumanSource& source() const noexcept override { return motion_; }
   /// This period's true joints (with velocity and acceleration), skeleton and capsules.
-  const sim::HumanState& state() const noexcept { return state_; }
-  const model::SkeletonFrame& frame() const noexcept { return frame_; }
-  const model::HumanBody& body() const noexcept { return body_; }
+  const sim::HumanState& state() const noexcept override { return state_; }
+  const model::SkeletonFrame& frame() const noexcept override { return frame_; }
+  const model::HumanBody& body() const noexcept override { return body_; }
 
  private:
   sim::HumanMotion motion_;

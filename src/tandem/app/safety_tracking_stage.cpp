@@ -32,7 +32,7 @@ SafetyTrackingStage::SafetyTrackingStage(const SafetyScenario& s, int seed,
                                          const model::HumanModel& seen,
                                          const model::HumanModel& seen_one_camera,
                                          const model::HumanModel& true_radii, bool with_true_radii,
-                                         const SafetyPersonStage& person,
+                                         const PersonStage& person,
                                          runtime::Latest<TrackedPerson>& out)
     : s_(s),
       seen_(seen),
@@ -67,7 +67,7 @@ void SafetyTrackingStage::update(runtime::Cycle& c) noexcept {
     }
   } else {
     for (auto& cam : cameras_) {
-      cam.capture_until(person_.motion(), t);
+      cam.capture_until(person_.source(), t);
       frames_.clear();
       cam.deliver(t, frames_);
       for (const auto& f : frames_) fusion_.update(f.frame);

@@ -38,7 +38,7 @@ class SafetyTrackingStage : public runtime::Stage {
   /// calibration from the scenario, seeded by `seed`. Not owned: s, the models, person, out.
   SafetyTrackingStage(const SafetyScenario& s, int seed, const model::HumanModel& seen,
                       const model::HumanModel& seen_one_camera, const model::HumanModel& true_radii,
-                      bool with_true_radii, const SafetyPersonStage& person,
+                      bool with_true_radii, const PersonStage& person,
                       runtime::Latest<TrackedPerson>& out);
   const char* name() const noexcept override { return "tracking"; }
   void update(runtime::Cycle& c) noexcept override;
@@ -50,7 +50,7 @@ class SafetyTrackingStage : public runtime::Stage {
   const SafetyScenario& s_;
   const model::HumanModel &seen_, &seen_one_camera_, &true_radii_;
   bool with_true_radii_;
-  const SafetyPersonStage& person_;
+  const PersonStage& person_;
   runtime::Latest<TrackedPerson>& out_;
   estimation::SkeletonFusion fusion_;
   std::vector<sim::SkeletonCamera> cameras_;

@@ -24,13 +24,14 @@ Scenario load_scenario(const std::filesystem::path& path) {
   s.source_file = path;
   s.name = root.text("name", path.stem().string());
   s.description = root.text("description", "");
-  s.type = root.choice("type", s.type, {"cartesian_tracking", "walkthrough", "tool_excitation", "guiding", "scheduling", "coaching", "safety"});
+  s.type = root.choice("type", s.type, {"cartesian_tracking", "walkthrough", "tool_excitation", "guiding", "scheduling", "coaching", "safety", "prediction_loop"});
   const bool walkthrough = s.type == "walkthrough";
   const bool excitation = s.type == "tool_excitation";
   const bool guiding = s.type == "guiding";
   const bool scheduling = s.type == "scheduling";
   const bool coaching = s.type == "coaching";
-  const bool safety = s.type == "safety";
+  const bool prediction_loop = s.type == "prediction_loop";
+  const bool safety = s.type == "safety" || prediction_loop;  // the loop has a safety section too
   if (walkthrough) s.robot = "ga2000";
   if (coaching) s.robot = "kuka_lwr4", s.tool = "laser_pointer";  // the thesis's ch. 4 setup
   if (safety) s.tool = "none";  // the thesis's UR5 of ch. 6 (a tool has no capsule yet)
@@ -67,6 +68,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
     if (auto g = root.find("scheduling")) read_params(*g, s.scheduling);
   } else if (safety) {
     if (auto c = root.find("safety")) read_safety_scenario(*c, s.safety);
+    if (prediction_loop)
+      if (auto c = root.find("prediction_loop")) read_prediction_loop_scenario(*c, s.prediction_loop);
   } else if (coaching) {
     if (auto c = root.find("coaching")) read_coaching_scenario(*c, s.coaching);
     s.duration = coaching_duration(s.coaching);  // the path with its lead and tail
@@ -161,9 +164,10 @@ YAML::Node Scenario::resolved() const {
     n["guiding"] = params_to_yaml(guiding);
   } else if (type == "scheduling") {
     n["scheduling"] = params_to_yaml(scheduling);
-  } else if (type == "safety") {
+  } else if (type == "safety" || type == "prediction_loop") {
     n["duration"] = duration;
     n["safety"] = safety_to_yaml(safety);
+    if (type == "prediction_loop") n["prediction_loop"] = prediction_loop_to_yaml(prediction_loop);
   } else if (type == "coaching") {
     n["coaching"] = coaching_to_yaml(coaching);
   } else {

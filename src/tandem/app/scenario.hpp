@@ -11,6 +11,7 @@
 #include "tandem/app/coaching_scenario.hpp"
 #include "tandem/app/guiding_task.hpp"
 #include "tandem/app/painting_path.hpp"
+#include "tandem/app/prediction_loop_scenario.hpp"
 #include "tandem/app/reference_trajectory.hpp"
 #include "tandem/app/safety_scenario.hpp"
 #include "tandem/interaction/walkthrough.hpp"
@@ -136,6 +137,7 @@ struct Scenario {
   SchedulingScenario scheduling;       ///< scheduling (seeds: cell.seed + cycle)
   CoachingScenario coaching;           ///< coaching (thesis ch. 4)
   SafetyScenario safety;               ///< safety (thesis ch. 6; seeds: cell.seed + person)
+  PredictionLoopScenario prediction_loop;  ///< prediction_loop (with `safety`; issue 18)
   std::optional<scheduling::TaskModel> task_model;  ///< scheduling: loaded and validated
   bool operator_enabled = false;
   sim::HandBehaviour operator_behaviour;

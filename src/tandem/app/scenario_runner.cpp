@@ -15,6 +15,7 @@
 #include "tandem/app/excitation_runner.hpp"
 #include "tandem/app/guiding_runner.hpp"
 #include "tandem/app/coaching_runner.hpp"
+#include "tandem/app/prediction_loop_runner.hpp"
 #include "tandem/app/safety_runner.hpp"
 #include "tandem/app/scheduling_runner.hpp"
 #include "tandem/core/so3.hpp"
@@ -239,6 +240,16 @@ Scenario with_options(Scenario s, const RunOptions& o) {
                                     2 * s.trajectory.ramp_time));
     s.duration = *o.duration;
   }
+  if ((o.configurations || o.people) && s.type != "prediction_loop")
+    throw ConfigError("--configs/--people", "type", s.type, "a prediction_loop scenario");
+  if (o.configurations)
+    s.prediction_loop.configurations = parse_configurations(*o.configurations, "--configs");
+  if (o.people) {
+    if (*o.people < 1 || *o.people > 1000)
+      throw ConfigError("--people", "people", std::to_string(*o.people), "1..1000");
+    s.prediction_loop.people = *o.people;
+    s.prediction_loop.tuned_people = std::min(s.prediction_loop.tuned_people, *o.people);
+  }
   return s;
 }
 
@@ -253,6 +264,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   if (s.type == "guiding") return run_guiding(s, o);
   if (s.type == "scheduling") return run_scheduling(s, o);
   if (s.type == "safety") return run_safety(s, o);
+  if (s.type == "prediction_loop") return run_prediction_loop(s, o);
   if (s.type == "coaching") return run_coaching(s, o);
   const model::RobotDescription& robot = s.robot_description;
   const Pose X_flange_tcp =

@@ -23,6 +23,10 @@ struct RunOptions {
   bool progress = true;            ///< progress bar on stderr (terminals only)
   std::optional<int> seed;         ///< overrides cell.seed
   std::optional<double> duration;  ///< overrides duration (s)
+  /// prediction_loop only: the configurations to run ("cbf,cbf+prediction,prediction") and the
+  /// number of people (seeds cell.seed …), instead of the scenario's.
+  std::optional<std::string> configurations;
+  std::optional<int> people;
   /// The robot behind the loop (--driver): the MuJoCo cell unless a real driver is chosen.
   DriverChoice driver;
   /// Periods the simulated worker lane takes for a job (ported runners: walk-through); 0 gives

@@ -41,6 +41,7 @@
 #include "tandem/core/config.hpp"
 #include "tandem/core/types.hpp"
 #include "tandem/model/skeleton.hpp"
+#include "tandem/sim/human_source.hpp"
 
 namespace tandem::sim {
 
@@ -162,7 +163,7 @@ struct HumanState {
 
 /// A scripted, seeded person (see the file comment). Immutable after construction; evaluate()
 /// may be called at any time, in any order (before 0 and after the end the pose is held).
-class HumanMotion {
+class HumanMotion final : public HumanSource {
  public:
   /// Builds the script: validates `p` (ConfigError naming the field), draws the person's
   /// variations from p.seed, solves the torso lean and the arm configuration so that the hand
@@ -177,7 +178,7 @@ class HumanMotion {
   void evaluate(double t, HumanState& out) const noexcept;
   HumanState state(double t) const noexcept;
   /// The true skeleton at t (robot frame, camera = -1, all valid).
-  model::SkeletonFrame skeleton(double t) const noexcept;
+  model::SkeletonFrame skeleton(double t) const noexcept override;
   HumanPhase phase(double t) const noexcept;
 
   const HumanTimeline& timeline() const noexcept { return timeline_; }

@@ -8,7 +8,7 @@
 
 #include "tandem/core/numbers.hpp"
 #include "tandem/core/so3.hpp"
-#include "tandem/sim/human_motion.hpp"
+#include "tandem/sim/human_source.hpp"
 
 namespace tandem::sim {
 namespace {
@@ -232,7 +232,7 @@ void SkeletonCamera::capture(const model::SkeletonFrame& truth_R) {
   last_seen_ = t;
 }
 
-void SkeletonCamera::capture_until(const HumanMotion& human, double t) {
+void SkeletonCamera::capture_until(const HumanSource& human, double t) {
   while (next_capture_ <= t) capture(human.skeleton(next_capture_));
 }
 
@@ -261,7 +261,7 @@ std::size_t SkeletonCamera::deliver(double now, std::vector<DeliveredFrame>& out
 }
 
 std::vector<DeliveredFrame> SkeletonCamera::record(const SkeletonCameraParams& p,
-                                                   const HumanMotion& human, double t_end) {
+                                                   const HumanSource& human, double t_end) {
   SkeletonCamera cam(p);
   cam.capture_until(human, t_end);
   std::vector<DeliveredFrame> out;

@@ -38,7 +38,7 @@
 
 namespace tandem::sim {
 
-class HumanMotion;
+class HumanSource;
 
 /// The optical-frame pose of a camera at `eye` looking at `target` (robot frame, m), with the
 /// image's "up" towards +z of the robot frame. Throws ConfigError if eye == target or the view
@@ -182,15 +182,15 @@ class SkeletonCamera {
   /// (truth_R.stamp is ignored) and queues the frame for delivery, or drops it.
   void capture(const model::SkeletonFrame& truth_R);
 
-  /// Captures every instant up to `t` (s) from the scripted person.
-  void capture_until(const HumanMotion& human, double t);
+  /// Captures every instant up to `t` (s) from the person (scripted or live).
+  void capture_until(const HumanSource& human, double t);
 
   /// Moves the frames delivered by time `now` (s), in delivery order, to `out` (appended);
   /// returns how many.
   std::size_t deliver(double now, std::vector<DeliveredFrame>& out);
 
-  /// All frames of [0, t_end] from the scripted person, in delivery order (a fresh camera).
-  static std::vector<DeliveredFrame> record(const SkeletonCameraParams& p, const HumanMotion& human,
+  /// All frames of [0, t_end] from a scripted person, in delivery order (a fresh camera).
+  static std::vector<DeliveredFrame> record(const SkeletonCameraParams& p, const HumanSource& human,
                                             double t_end);
 
   const CameraCounters& counters() const noexcept { return counters_; }

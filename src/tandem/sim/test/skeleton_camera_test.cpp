@@ -329,3 +329,38 @@ TEST(SkeletonCamera, BadParametersAreConfigErrors) {
 
 }  // namespace
 }  // namespace tandem::sim
+
+namespace tandem::sim {
+namespace {
+
+// The camera takes any HumanSource (issue 18): the scripted person through the interface gives
+// the frames of capturing its states one by one (the code before the interface), bit for bit,
+// noise, dropouts and outliers included.
+TEST(SkeletonCamera, HumanMotionThroughTheSourceInterfaceGivesTheSameFrames) {
+  const HumanMotion& m = person();
+  const HumanSource& source = m;
+  SkeletonCamera a(primary_camera_params()), b(primary_camera_params());
+  std::vector<DeliveredFrame> fa, fb;
+  for (int k = 1; k <= 8000; ++k) {
+    const double t = 1e-3 * k;
+    a.capture_until(source, t);
+    while (b.next_capture_time() <= t) b.capture(m.state(b.next_capture_time()).frame());
+    a.deliver(t, fa);
+    b.deliver(t, fb);
+  }
+  ASSERT_GT(fa.size(), 200u);
+  ASSERT_EQ(fa.size(), fb.size());
+  for (std::size_t i = 0; i < fa.size(); ++i) {
+    ASSERT_EQ(fa[i].frame.stamp, fb[i].frame.stamp);
+    for (std::size_t j = 0; j < model::kSkeletonJoints; ++j) {
+      ASSERT_EQ(fa[i].frame.valid[j], fb[i].frame.valid[j]);
+      for (int c = 0; c < 3; ++c) {
+        const double x = fa[i].frame.position[j][c], y = fb[i].frame.position[j][c];
+        ASSERT_TRUE(x == y || (std::isnan(x) && std::isnan(y)));
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tandem::sim
