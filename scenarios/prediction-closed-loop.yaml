@@ -26,6 +26,10 @@ prediction_loop:
   tuned_people: 3
   person:
     home: [0.72, 0.36, 0.03]
+    # The hand stops 0.30 m short of the TCP, waiting for a part (~18 cm between the hand's and
+    # the gripper's surfaces, beyond D_s + the 5 cm tracking margin): chosen on people 1-3 (at
+    # 0.25 m the seen hand was inside D_s at every hand-over).
+    tool_standoff: 0.30
     objects:
       - [0.53, -0.22, 0.05]   # by the pick point (on the robot's path)
       - [0.53, 0.22, 0.05]    # by the place point (on the robot's path)

@@ -61,6 +61,8 @@ struct LoopStats {
   double duration_min = kInf, duration_max = 0.0, peak_speed_max = 0.0;
   double wall_s = 0.0;
   std::vector<ReachOutcome> outcomes;
+  std::vector<PredictionEvent> events;  ///< decisions and pauses
+  std::vector<int> event_reach;         ///< per event: the reach it belongs to, -1 none
 };
 
 /// The truth each period, after everything else: the true robot against the true person
@@ -394,7 +396,6 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
       if (pred) {
         st.pauses = pred->pauses();
         for (const PredictionEvent& e : pred->events()) {
-          if (!e.pause_started) continue;
           int at = -1;
           for (std::size_t i = 0; i < st.outcomes.size(); ++i) {
             const double begin = st.outcomes[i].reach.t_request - 0.2;
@@ -402,6 +403,9 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
                                                           : kInf;
             if (e.onset_time >= begin && e.onset_time < end) at = static_cast<int>(i);
           }
+          st.events.push_back(e);
+          st.event_reach.push_back(at);
+          if (!e.pause_started) continue;
           if (at < 0) {
             ++st.unattributed_pauses;
             ++st.false_pauses;
@@ -552,6 +556,22 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
                            ro.reach.went_round ? 1 : 0, ro.paused ? 1 : 0, ro.entered ? 1 : 0,
                            ro.entry_time, ro.entry_tip_speed, ro.min_hand_clearance);
   }
+  {
+    std::ofstream csv(r.folder / "decisions.csv");
+    csv << "config,seed,time,onset_time,intention,command,pause_started,rms_m,reach,reach_target,"
+           "reach_toward\n";
+    for (const auto& st : stats)
+      for (std::size_t i = 0; i < st.events.size(); ++i) {
+        const PredictionEvent& e = st.events[i];
+        const int at = st.event_reach[i];
+        const ReachOutcome* ro = at >= 0 ? &st.outcomes[static_cast<std::size_t>(at)] : nullptr;
+        csv << fmt::format("{},{},{:.3f},{:.3f},{},{},{},{:.4f},{},{},{}\n", st.config, st.seed,
+                           e.time, e.onset_time, prediction::to_string(e.intention),
+                           prediction::to_string(e.command), e.pause_started ? 1 : 0, e.rms, at,
+                           ro ? sim::to_string(ro->reach.target) : "none",
+                           ro ? (ro->toward ? 1 : 0) : 0);
+      }
+  }
   std::vector<Series> clearance, progress, rates;
   double t_end = 0.0;
   for (std::size_t i = 0; i < traces.size(); ++i) {
@@ -628,6 +648,7 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
                       pl.configurations.size(), pl.people, s.cell.seed,
                       s.cell.seed + pl.people - 1, pl.tuned_people, s.duration, 1e3 * ds),
       "Files: runs.csv (one row per configuration and person), reaches.csv (one row per reach), "
+      "decisions.csv (one row per Alg. 2 decision or pause), "
       "trace-<config>.csv (first person, 50 Hz), config.yaml, summary.json.",
       {{"Per configuration and person", table, {}},
        {"Tuned vs held-out people (stopped: reaches toward the robot whose tip was below 1 cm/s "

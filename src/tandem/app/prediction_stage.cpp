@@ -64,6 +64,8 @@ void PredictionStage::update(runtime::Cycle& c) noexcept {
     const estimation::FusedJoint& h = seen.fused.joints[static_cast<std::size_t>(hand_)];
     const bool valid = seen.known && h.valid && h.age <= p_.hand_timeout &&
                        h.position.allFinite() && c.time - seen.time <= p_.hand_timeout;
+    if (valid && first_valid_ < 0.0) first_valid_ = c.time;
+    if (first_valid_ < 0.0 || c.time - first_valid_ < p_.start_after) return;  // settling
     plan_.set_hold(policy_.paused() ? p_.paused_hold : 0.0);
     const prediction::TrackerFrame f{c.time, h.position, valid};
     const Status st = predictor_.update(f, out_);

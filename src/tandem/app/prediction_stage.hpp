@@ -28,6 +28,9 @@ struct PredictionStageParams {
   /// s: while paused, the plan the predictor is given holds the tip this long before it goes on
   /// along the path (a hand going for the held tool is going for the robot too).
   double paused_hold = 1.0;
+  /// s after the first usable fused hand before frames go to Alg. 2: the fusion's first
+  /// estimates jump from its prior to the person (a false "movement" otherwise).
+  double start_after = 1.0;
 
   PredictionStageParams() {
     // The cell's use (docs/prediction-closed-loop.md): a hand coming to the tool or the tool's
@@ -44,6 +47,7 @@ struct PredictionStageParams {
     v("resume_time", resume_time, Range::closed(0.001, 5.0), "s");
     v("hand_timeout", hand_timeout, Range::positive(), "s");
     v("paused_hold", paused_hold, Range::non_negative(), "s");
+    v("start_after", start_after, Range::non_negative(), "s");
   }
 };
 
@@ -103,7 +107,7 @@ class PredictionStage : public runtime::Stage {
   prediction::ReactionPolicy policy_;
   prediction::PredictionOutput out_;
   std::vector<PredictionEvent> events_;
-  double next_frame_ = 0.0, target_ = 1.0, rate_ = 1.0;
+  double next_frame_ = 0.0, target_ = 1.0, rate_ = 1.0, first_valid_ = -1.0;
   long frames_ = 0;
 };
 

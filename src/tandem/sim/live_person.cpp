@@ -174,6 +174,7 @@ bool LivePerson::in_the_way(const Vec3& from, const Vec3& to,
   const Vec3 d = to - from;
   const double len2 = d.squaredNorm();
   for (const Vec3& x : robot) {
+    if ((x - from).norm() < p_.in_the_way + 0.1) continue;  // what the hand leaves
     const double s = len2 > 1e-12 ? std::clamp((x - from).dot(d) / len2, 0.0, 1.0) : 0.0;
     if ((from + s * d - x).norm() < p_.in_the_way) return true;
   }
@@ -305,10 +306,15 @@ void LivePerson::step(double t, const Vec3& tool, const std::vector<Vec3>& robot
     }
     case Phase::reaching:
       if (next_ == LiveTarget::tool) {
-        // Re-targeted every step at the live tool, approached along the current direction.
+        // Re-targeted every step at the live tool (approached along the current direction),
+        // the aim moving towards it at most retarget_speed.
         const Vec3 d = tool - plan_.from;
-        plan_.to = d.norm() <= p_.tool_standoff ? plan_.from
-                                                : Vec3(tool - p_.tool_standoff * d.normalized());
+        const Vec3 goal = d.norm() <= p_.tool_standoff
+                              ? plan_.from
+                              : Vec3(tool - p_.tool_standoff * d.normalized());
+        const Vec3 move = goal - plan_.to;
+        const double max_move = p_.retarget_speed * std::max(dt, 0.0);
+        plan_.to += move.norm() > max_move ? Vec3(move.normalized() * max_move) : move;
       }
       if (t >= plan_.t0 + plan_.T) {
         LiveReach& r = reaches_.back();

@@ -55,12 +55,18 @@ struct LivePersonParams {
   double rest_min = 0.8, rest_max = 2.0;    ///< s at home between reaches
   double dwell_min = 0.3, dwell_max = 0.9;  ///< s at a target (holding still)
   /// m: a reach for the tool ends this far short of the tool point (hand joint to TCP, along
-  /// the approach): the hand comes up to the gripper to take a part, it does not push into it.
-  double tool_standoff = 0.12;
+  /// the approach): the hand comes up to the gripper, waiting to take a part, and does not push
+  /// into it (0.25 m: with the hand's 8 cm and the gripper's ~4 cm radii, ~13 cm between the
+  /// surfaces, just beyond the safety layer's D_s of 10 cm).
+  double tool_standoff = 0.25;
+  /// m/s: the aim of a reach for the tool follows the live tool at most this fast (people
+  /// re-target smoothly; a hand that jumped with every tool motion would not be a hand).
+  double retarget_speed = 0.5;
   double tempo = 1.0;            ///< scales every duration law (reaching_human's tempo)
   double pace_variation = 0.12;  ///< b of the within-reach phase warp, ≤ 0.15
   /// m: the robot (any of the given points) nearer than this to the straight hand path is in
-  /// the way: the reach waits, at most max_wait, then goes round (arc raised by go_round_height).
+  /// the way (points as near the start, e.g. the tool the hand leaves, do not count): the
+  /// reach waits, at most max_wait, then goes round (arc raised by go_round_height).
   double in_the_way = 0.12;
   double max_wait = 1.0;          ///< s
   double go_round_height = 0.25;  ///< m
@@ -81,6 +87,7 @@ struct LivePersonParams {
     v("dwell_min", dwell_min, Range::non_negative(), "s");
     v("dwell_max", dwell_max, Range::non_negative(), "s");
     v("tool_standoff", tool_standoff, Range::closed(0.0, 0.5), "m");
+    v("retarget_speed", retarget_speed, Range::non_negative(), "m/s");
     v("tempo", tempo, Range::closed(0.5, 2.0));
     v("pace_variation", pace_variation, Range::closed(0.0, 0.15));
     v("in_the_way", in_the_way, Range::closed(0.0, 1.0), "m");

@@ -13,10 +13,10 @@ constexpr double kDt = 0.001;
 
 /// Steps `p` at 1 kHz from t0 to t1 with the tool at tool(t).
 template <class F>
-void run(LivePerson& p, double t0, double t1, F tool, const std::vector<Vec3>& robot = {}) {
+void run(LivePerson& p, double t0, double t1, F tool) {
   for (long k = std::lround(t0 / kDt); k <= std::lround(t1 / kDt); ++k) {
     const double t = k * kDt;
-    p.step(t, tool(t), robot);
+    p.step(t, tool(t), {});
   }
 }
 
@@ -32,7 +32,17 @@ TEST(LivePerson, ReachTimingAndPeakSpeedStayWithinTheStatedRanges) {
     LivePersonParams p;
     p.seed = seed;
     LivePerson person(p);
-    run(person, 0.0, 60.0, [](double) { return kTool; });
+    std::size_t checked = 0;
+    for (long k = 0; k <= 60000; ++k) {
+      const double t = k * kDt;
+      person.step(t, kTool, {});
+      const auto& rs = person.reaches();
+      // Just after a reach has ended (the plan still the reach's): the hand is where it aimed.
+      if (rs.size() > checked && rs.back().t_end > 0.0 && t >= rs.back().t_end + 0.02) {
+        EXPECT_LT((person.hand(t) - rs.back().to).norm(), 0.005) << "reach " << rs.back().index;
+        checked = rs.size();
+      }
+    }
     for (const LiveReach& r : person.reaches()) {
       if (r.t_end <= 0.0) continue;
       ++reaches;
@@ -40,7 +50,6 @@ TEST(LivePerson, ReachTimingAndPeakSpeedStayWithinTheStatedRanges) {
       EXPECT_LE(r.duration, 1.5 + 1e-9);
       EXPECT_GT(r.peak_speed, 0.1);
       peak = std::max(peak, r.peak_speed);
-      EXPECT_LT((person.hand(r.t_end + 0.05) - r.to).norm(), 0.005) << "reach " << r.index;
     }
   }
   EXPECT_GT(reaches, 40);
@@ -55,7 +64,7 @@ TEST(LivePerson, RetargetingFollowsAMovingTool) {
   p.script = {-1};
   p.seed = 3;
   LivePerson person(p);
-  auto tool = [](double t) { return Vec3(0.45, -0.2 + 0.2 * std::fmod(t, 2.0), 0.25); };
+  auto tool = [](double t) { return Vec3(0.45, -0.3 + 0.2 * t, 0.25); };
   run(person, 0.0, 8.0, tool);
   ASSERT_GE(person.reaches().size(), 1u);
   const LiveReach& r = person.reaches().front();
@@ -64,8 +73,10 @@ TEST(LivePerson, RetargetingFollowsAMovingTool) {
   const Vec3 at_end = tool(r.t_end - kDt);
   const double to_tool = (at_end - r.to).norm();
   EXPECT_NEAR(to_tool, p.tool_standoff, 0.005);
+  // Where it would have arrived aiming at the tool of the reach's start: 0.2 m/s x ~1 s away.
   const Vec3 at_start = tool(r.t_start);
-  EXPECT_GT((at_start - r.to).norm(), p.tool_standoff + 0.05);  // the tool had moved on
+  const Vec3 first_aim = at_start - p.tool_standoff * (at_start - r.from).normalized();
+  EXPECT_GT((first_aim - r.to).norm(), 0.08);
 }
 
 TEST(LivePerson, SameSeedSamePersonOtherSeedOtherPerson) {
@@ -130,7 +141,8 @@ TEST(LivePerson, WaitsForTheRobotOrGoesRound) {
   p.script = {0};
   p.seed = 1;
   LivePerson probe(p);
-  const Vec3 mid = 0.5 * (probe.home() + probe.objects()[0]);
+  // On the straight path, beyond what the hand leaves (in_the_way + 0.1 m from the start).
+  const Vec3 mid = probe.home() + 0.8 * (probe.objects()[0] - probe.home());
   {
     LivePerson person(p);
     for (long k = 0; k <= 8000; ++k) {
@@ -146,14 +158,18 @@ TEST(LivePerson, WaitsForTheRobotOrGoesRound) {
   }
   {
     LivePerson person(p);
-    for (long k = 0; k <= 8000; ++k) person.step(k * kDt, kTool, {mid});
+    double top = -1.0;  // of the hand during the first reach
+    for (long k = 0; k <= 8000; ++k) {
+      const double t = k * kDt;
+      person.step(t, kTool, {mid});
+      const auto& rs = person.reaches();
+      if (rs.size() == 1 && person.moving()) top = std::max(top, person.hand(t).z());
+    }
     const LiveReach& r = person.reaches().front();
     EXPECT_TRUE(r.waited);
     EXPECT_TRUE(r.went_round);
     EXPECT_NEAR(r.t_start - r.t_request, p.max_wait, 0.002);
-    // Round, over it: halfway, the hand passes above the blocked point.
-    const double t_mid = r.t_start + 0.5 * r.duration;
-    EXPECT_GT(person.hand(t_mid).z(), mid.z() + 0.1);
+    EXPECT_GT(top, mid.z() + 0.15);  // round, over the blocked point
   }
 }
 
