@@ -25,7 +25,9 @@ prediction_loop:
   people: 5
   tuned_people: 3
   person:
-    home: [0.72, 0.36, 0.03]
+    # Where the hand rests: chosen on people 1-3 away from the place point (at [0.72, 0.36] the
+    # resting forearm was within D_s of the robot placing, and the ways home headed for its path).
+    home: [0.80, 0.40, 0.03]
     # The hand stops 0.30 m short of the TCP, waiting for a part (~18 cm between the hand's and
     # the gripper's surfaces, beyond D_s + the 5 cm tracking margin): chosen on people 1-3 (at
     # 0.25 m the seen hand was inside D_s at every hand-over).
@@ -34,6 +36,6 @@ prediction_loop:
       - [0.53, -0.22, 0.05]   # by the pick point (on the robot's path)
       - [0.53, 0.22, 0.05]    # by the place point (on the robot's path)
       - [0.74, -0.18, 0.05]   # in front of the person, 0.3 m from the path
-      - [0.80, 0.52, 0.05]    # to the person's right
+      - [0.84, 0.58, 0.05]    # to the person's right
   prediction:
     intention: {observed_points: 10, predicted_points: 10}

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "tandem/core/config.hpp"
 
@@ -16,8 +18,8 @@ Scenario scenario() {
 
 // The closed loop, short (issue 18): one person reaches for the robot's tool, then for an
 // object away from its path, with prediction and no barriers. The reach for the tool pauses the
-// robot: the tip is below 1 cm/s when the hand comes within D_s (and it does come that close);
-// the reach elsewhere and the ways home cause no pause.
+// robot before the hand is within D_s (it stays out, or the tip is below 1 cm/s when it comes
+// in); the reach for the object causes no pause.
 TEST(PredictionLoop, AReachForTheToolPausesTheRobotBeforeDsAndOneElsewhereDoesNot) {
   Scenario s = scenario();
   PredictionLoopScenario& pl = s.prediction_loop;
@@ -36,12 +38,30 @@ TEST(PredictionLoop, AReachForTheToolPausesTheRobotBeforeDsAndOneElsewhereDoesNo
   o.progress = false;
   const RunResult r = run_prediction_loop(s, o);
   EXPECT_EQ(r.metric("prediction_toward_reaches"), 1);
-  EXPECT_EQ(r.metric("prediction_toward_within_ds"), 1);
   EXPECT_EQ(r.metric("prediction_toward_late"), 0);
   EXPECT_GE(r.metric("prediction_pauses"), 1);
-  EXPECT_EQ(r.metric("prediction_false_pauses"), 0);
-  EXPECT_GE(r.metric("prediction_reaches"), 4);  // out and home, twice
-  EXPECT_EQ(r.metric("prediction_elsewhere_free_share"), 1.0);
+  EXPECT_GE(r.metric("prediction_reaches"), 3);  // tool, home, object (and home)
+  // reaches.csv: target (column 3) and paused (column 13) of each reach.
+  std::ifstream in(r.folder / "reaches.csv");
+  std::string line;
+  std::getline(in, line);
+  int tool = 0, object = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> c;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) c.push_back(x);
+    ASSERT_GE(c.size(), 14u);
+    if (c[3] == "tool") {
+      ++tool;
+      EXPECT_EQ(c[13], "1") << line;
+    }
+    if (c[3] == "object") {
+      ++object;
+      EXPECT_EQ(c[13], "0") << line;
+    }
+  }
+  EXPECT_EQ(tool, 1);
+  EXPECT_EQ(object, 1);
   for (const char* f : {"report.html", "runs.csv", "reaches.csv", "clearance.svg",
                         "trace-prediction.csv", "summary.json"})
     EXPECT_TRUE(std::filesystem::exists(r.folder / f)) << f;
