@@ -38,11 +38,11 @@ namespace {
 /// What happened to one reach of the live person, against the robot.
 struct ReachOutcome {
   sim::LiveReach reach;
-  bool toward = false;       ///< for the tool, or an object on the robot's future path
-  bool paused = false;       ///< a pause was attributed to it
-  bool entered = false;      ///< the hand (and forearm) came within D_s of the robot
-  double entry_time = 0.0;   ///< s, first time within D_s
-  double entry_tip_speed = 0.0;  ///< m/s, true tip speed then
+  bool toward = false;               ///< for the tool, or an object on the robot's future path
+  bool paused = false;               ///< a pause was attributed to it
+  bool entered = false;              ///< the hand (and forearm) came within D_s of the robot
+  double entry_time = 0.0;           ///< s, first time within D_s
+  double entry_tip_speed = 0.0;      ///< m/s, true tip speed then
   double min_hand_clearance = kInf;  ///< m, while the reach was the person's current one
 };
 
@@ -123,7 +123,8 @@ class LoopTruth : public runtime::Stage {
     // Per reach: the person's current one, from its request on.
     const int r = person_.person().current_reach();
     if (r >= 0) {
-      while (static_cast<int>(reach_min_.size()) <= r && reach_min_.size() < reach_min_.capacity()) {
+      while (static_cast<int>(reach_min_.size()) <= r &&
+             reach_min_.size() < reach_min_.capacity()) {
         reach_min_.push_back(kInf);
         entry_.push_back({-1.0, 0.0});
       }
@@ -309,9 +310,8 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
   const double ds = sc.filter.barriers.barrier.safety_distance;
 
   // The S-ANN of the prediction configurations, trained now on other simulated people.
-  const bool any_prediction =
-      std::any_of(pl.configurations.begin(), pl.configurations.end(),
-                  [](const std::string& c) { return c != "cbf"; });
+  const bool any_prediction = std::any_of(pl.configurations.begin(), pl.configurations.end(),
+                                          [](const std::string& c) { return c != "cbf"; });
   std::optional<prediction::SannModel> sann;
   double train_s = 0.0;
   std::size_t train_tracks = 0;
@@ -362,8 +362,8 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
       rig.add(o.stages_before).add(person).add(tracking).add(source).add(safety);
       if (pred) rig.add(*pred);
       rig.add(governor).add(truth).add(o.stages_after);
-      run_with_progress(rig, ik.q, fmt::format("{} {} person {}", s.name, config, seed),
-                        o.progress, s.duration, std::lround(s.duration / cell.physics_dt()));
+      run_with_progress(rig, ik.q, fmt::format("{} {} person {}", s.name, config, seed), o.progress,
+                        s.duration, std::lround(s.duration / cell.physics_dt()));
 
       LoopStats st;
       st.config = config;
@@ -382,10 +382,11 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
         if (rr.t_end <= 0.0) continue;  // not finished within the run
         ReachOutcome out;
         out.reach = rr;
-        out.toward = rr.target == sim::LiveTarget::tool ||
-                     (rr.target == sim::LiveTarget::object &&
-                      path_distance(person.person().objects()[static_cast<std::size_t>(rr.object)]) <
-                          pl.near_path);
+        out.toward =
+            rr.target == sim::LiveTarget::tool ||
+            (rr.target == sim::LiveTarget::object &&
+             path_distance(person.person().objects()[static_cast<std::size_t>(rr.object)]) <
+                 pl.near_path);
         out.min_hand_clearance = truth.reach_min(static_cast<int>(i));
         const auto [te, ve] = truth.entry(static_cast<int>(i));
         out.entered = te >= 0.0;
@@ -399,8 +400,8 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
           int at = -1;
           for (std::size_t i = 0; i < st.outcomes.size(); ++i) {
             const double begin = st.outcomes[i].reach.t_request - 0.2;
-            const double end = i + 1 < st.outcomes.size() ? st.outcomes[i + 1].reach.t_request - 0.2
-                                                          : kInf;
+            const double end =
+                i + 1 < st.outcomes.size() ? st.outcomes[i + 1].reach.t_request - 0.2 : kInf;
             if (e.onset_time >= begin && e.onset_time < end) at = static_cast<int>(i);
           }
           st.events.push_back(e);
@@ -452,29 +453,37 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
   for (const auto& c : pl.configurations) summaries.push_back(summarise(c, stats, 0));
   for (const auto& m : summaries) {
     const std::string n = key(m.config), c = m.config;
-    r.metrics.push_back({n + "_min_clearance_mm", c + ": smallest robot-person clearance, capsules (all runs)",
+    r.metrics.push_back({n + "_min_clearance_mm",
+                         c + ": smallest robot-person clearance, capsules (all runs)",
                          1e3 * m.min_clearance, "mm"});
     r.metrics.push_back({n + "_min_clearance_mujoco_mm",
                          c + ": smallest robot/tool-person distance by MuJoCo (all runs)",
                          1e3 * m.min_clearance_mujoco, "mm"});
-    r.metrics.push_back({n + "_min_hand_clearance_mm", c + ": smallest clearance to the hand and forearm",
+    r.metrics.push_back({n + "_min_hand_clearance_mm",
+                         c + ": smallest clearance to the hand and forearm",
                          1e3 * m.min_hand_clearance, "mm"});
-    r.metrics.push_back({n + "_time_below_ds_s", c + ": time below D_s per run, mean", m.time_below_ds, "s"});
+    r.metrics.push_back(
+        {n + "_time_below_ds_s", c + ": time below D_s per run, mean", m.time_below_ds, "s"});
     r.metrics.push_back({n + "_infeasible_cycles", c + ": infeasible QP cycles, all runs",
                          static_cast<double>(m.infeasible), ""});
-    r.metrics.push_back({n + "_cycles", c + ": path progress per run (cycles), mean", m.cycles, ""});
-    r.metrics.push_back({n + "_pauses", c + ": pauses, all runs", static_cast<double>(m.pauses), ""});
-    r.metrics.push_back({n + "_false_pauses", c + ": pauses for reaches not toward the robot, all runs",
+    r.metrics.push_back(
+        {n + "_cycles", c + ": path progress per run (cycles), mean", m.cycles, ""});
+    r.metrics.push_back(
+        {n + "_pauses", c + ": pauses, all runs", static_cast<double>(m.pauses), ""});
+    r.metrics.push_back({n + "_false_pauses",
+                         c + ": pauses for reaches not toward the robot, all runs",
                          static_cast<double>(m.false_pauses), ""});
     r.metrics.push_back({n + "_reaches", c + ": reaches (all movements of the hand), all runs",
                          static_cast<double>(m.reaches), ""});
-    r.metrics.push_back({n + "_toward_reaches", c + ": reaches for the tool or the robot's path, all runs",
+    r.metrics.push_back({n + "_toward_reaches",
+                         c + ": reaches for the tool or the robot's path, all runs",
                          static_cast<double>(m.toward), ""});
     r.metrics.push_back({n + "_toward_within_ds", c + ": of those, the hand came within D_s",
                          static_cast<double>(m.toward_entered), ""});
     r.metrics.push_back({n + "_toward_late", c + ": of those, the tip still above 1 cm/s then",
                          static_cast<double>(m.toward_late), ""});
-    r.metrics.push_back({n + "_toward_stopped_share", c + ": reaches toward the robot with the tip stopped in time",
+    r.metrics.push_back({n + "_toward_stopped_share",
+                         c + ": reaches toward the robot with the tip stopped in time",
                          m.toward_stopped_share(), ""});
     r.metrics.push_back({n + "_elsewhere_free_share", c + ": reaches elsewhere without a pause",
                          m.elsewhere_free_share(), ""});
@@ -487,10 +496,9 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
   const ConfigSummary* cbf = find("cbf");
   const ConfigSummary* both = find("cbf+prediction");
   if (cbf && both)
-    r.metrics.push_back({"infeasible_ratio", "infeasible QP cycles, CBF + prediction / CBF",
-                         cbf->infeasible > 0 ? static_cast<double>(both->infeasible) / cbf->infeasible
-                                             : NAN,
-                         "x"});
+    r.metrics.push_back(
+        {"infeasible_ratio", "infeasible QP cycles, CBF + prediction / CBF",
+         cbf->infeasible > 0 ? static_cast<double>(both->infeasible) / cbf->infeasible : NAN, "x"});
   if (sann) {
     r.metrics.push_back({"sann_training_tracks", "S-ANN training tracks (simulated people)",
                          static_cast<double>(train_tracks), ""});
@@ -501,9 +509,9 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
   if (both)
     for (const auto& st : stats)
       if (st.config == "cbf+prediction" && st.min_clearance < ds - 0.01)
-        r.failed_checks.push_back(fmt::format(
-            "cbf+prediction, person {}: clearance {:.1f} mm < D_s - 10 mm", st.seed,
-            1e3 * st.min_clearance));
+        r.failed_checks.push_back(
+            fmt::format("cbf+prediction, person {}: clearance {:.1f} mm < D_s - 10 mm", st.seed,
+                        1e3 * st.min_clearance));
   for (const auto& m : summaries) {
     if (m.config == "cbf") continue;
     if (m.toward > 0 && m.toward_stopped_share() < 0.9)
@@ -512,14 +520,14 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
           "within D_s, below 90 %",
           m.config, m.toward - m.toward_late, m.toward, pct(m.toward_stopped_share())));
     if (m.elsewhere > 0 && m.elsewhere_free_share() < 0.9)
-      r.failed_checks.push_back(fmt::format("{}: {} of {} reaches elsewhere ({}) without a pause, below 90 %",
-                                            m.config, m.elsewhere - m.elsewhere_paused,
-                                            m.elsewhere, pct(m.elsewhere_free_share())));
+      r.failed_checks.push_back(fmt::format(
+          "{}: {} of {} reaches elsewhere ({}) without a pause, below 90 %", m.config,
+          m.elsewhere - m.elsewhere_paused, m.elsewhere, pct(m.elsewhere_free_share())));
   }
   if (cbf && both && !(2 * both->infeasible <= cbf->infeasible))
-    r.failed_checks.push_back(fmt::format(
-        "infeasible QP cycles {} with prediction, not at most half of CBF only's {}",
-        both->infeasible, cbf->infeasible));
+    r.failed_checks.push_back(
+        fmt::format("infeasible QP cycles {} with prediction, not at most half of CBF only's {}",
+                    both->infeasible, cbf->infeasible));
 
   // The run folder.
   r.folder = start_run_folder(o, s);
@@ -536,8 +544,8 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
           "{},{:.3f},{:.3f},{:.3f},{:.2f}\n",
           st.config, st.seed, st.tuned ? "tuned" : "held_out", st.min_clearance,
           st.min_clearance_mujoco, st.min_hand_clearance, st.t_min_clearance, st.time_below_ds,
-          st.cycles, st.infeasible_cycles, st.stop_cycles, st.pauses, st.false_pauses,
-          st.reaches, st.outward, st.toward, st.toward_entered, st.toward_late, st.elsewhere,
+          st.cycles, st.infeasible_cycles, st.stop_cycles, st.pauses, st.false_pauses, st.reaches,
+          st.outward, st.toward, st.toward_entered, st.toward_late, st.elsewhere,
           st.elsewhere_paused, st.waited, st.went_round, st.duration_min, st.duration_max,
           st.peak_speed_max, st.wall_s);
   }
@@ -548,13 +556,14 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
            "min_hand_clearance_m\n";
     for (const auto& st : stats)
       for (const auto& ro : st.outcomes)
-        csv << fmt::format("{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{:.3f},{:.4f},{:.4f}\n",
-                           st.config, st.seed, ro.reach.index, sim::to_string(ro.reach.target),
-                           ro.reach.object, ro.toward ? 1 : 0, ro.reach.t_request,
-                           ro.reach.t_start, ro.reach.t_end, ro.reach.duration,
-                           ro.reach.peak_speed, ro.reach.waited ? 1 : 0,
-                           ro.reach.went_round ? 1 : 0, ro.paused ? 1 : 0, ro.entered ? 1 : 0,
-                           ro.entry_time, ro.entry_tip_speed, ro.min_hand_clearance);
+        csv << fmt::format(
+            "{},{},{},{},{},{},{:.3f},{:.3f},{:.3f},{:.3f},{:.3f},{},{},{},{},{:.3f},{:.4f},{:.4f}"
+            "\n",
+            st.config, st.seed, ro.reach.index, sim::to_string(ro.reach.target), ro.reach.object,
+            ro.toward ? 1 : 0, ro.reach.t_request, ro.reach.t_start, ro.reach.t_end,
+            ro.reach.duration, ro.reach.peak_speed, ro.reach.waited ? 1 : 0,
+            ro.reach.went_round ? 1 : 0, ro.paused ? 1 : 0, ro.entered ? 1 : 0, ro.entry_time,
+            ro.entry_tip_speed, ro.min_hand_clearance);
   }
   {
     std::ofstream csv(r.folder / "decisions.csv");
@@ -613,8 +622,8 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
 
   std::string table = fmt::format(
       "{:<15} {:>5} {:>8} {:>9} {:>10} {:>9} {:>8} {:>7} {:>10} {:>7} {:>6} {:>14} {:>13} {:>7}\n",
-      "config", "seed", "set", "min [mm]", "MuJoCo[mm]", "<Ds [s]", "infeas", "cycles",
-      "pauses", "false", "reach", "toward late/in", "else paused", "wall s");
+      "config", "seed", "set", "min [mm]", "MuJoCo[mm]", "<Ds [s]", "infeas", "cycles", "pauses",
+      "false", "reach", "toward late/in", "else paused", "wall s");
   for (const auto& st : stats)
     table += fmt::format(
         "{:<15} {:>5} {:>8} {:>9.1f} {:>10.1f} {:>9.2f} {:>8} {:>7.2f} {:>10} {:>7} {:>6} "
@@ -627,9 +636,9 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
         st.config == "cbf" ? std::string("-")
                            : fmt::format("{} of {}", st.elsewhere_paused, st.elsewhere),
         st.wall_s);
-  std::string split = fmt::format("{:<15} {:>9} {:>9} {:>10} {:>8} {:>8} {:>12} {:>12}\n",
-                                  "config", "set", "min [mm]", "MuJoCo[mm]", "infeas",
-                                  "cycles", "stopped", "else free");
+  std::string split =
+      fmt::format("{:<15} {:>9} {:>9} {:>10} {:>8} {:>8} {:>12} {:>12}\n", "config", "set",
+                  "min [mm]", "MuJoCo[mm]", "infeas", "cycles", "stopped", "else free");
   for (const auto& c : pl.configurations)
     for (int which : {1, 2}) {
       const ConfigSummary m = summarise(c, stats, which);
@@ -645,8 +654,8 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
       s.description +
           fmt::format("\n\n{} configurations x {} people (seeds {}..{}; tuned on the first {}, "
                       "the others held out), {:g} s each, D_s = {:.0f} mm.",
-                      pl.configurations.size(), pl.people, s.cell.seed,
-                      s.cell.seed + pl.people - 1, pl.tuned_people, s.duration, 1e3 * ds),
+                      pl.configurations.size(), pl.people, s.cell.seed, s.cell.seed + pl.people - 1,
+                      pl.tuned_people, s.duration, 1e3 * ds),
       "Files: runs.csv (one row per configuration and person), reaches.csv (one row per reach), "
       "decisions.csv (one row per Alg. 2 decision or pause), "
       "trace-<config>.csv (first person, 50 Hz), config.yaml, summary.json.",

@@ -25,7 +25,8 @@ std::vector<std::string> parse_configurations(const std::string& text, const std
     out.push_back(item);
   }
   if (out.empty())
-    throw ConfigError(what, "configurations", text, "at least one of cbf, cbf+prediction, prediction");
+    throw ConfigError(what, "configurations", text,
+                      "at least one of cbf, cbf+prediction, prediction");
   return out;
 }
 
@@ -55,14 +56,14 @@ void read_prediction_loop_scenario(const ConfigNode& node, PredictionLoopScenari
         const ConfigNode o = (*list)[i];
         if (!o.is_sequence() || o.size() != 3) o.fail("", o.value_text(), shape);
         Vec3 x;
-        for (std::size_t j = 0; j < 3; ++j) x[static_cast<int>(j)] = o[j].as_number(Range::closed(-5.0, 5.0));
+        for (std::size_t j = 0; j < 3; ++j)
+          x[static_cast<int>(j)] = o[j].as_number(Range::closed(-5.0, 5.0));
         s.person.objects.push_back(x);
       }
     }
     if (auto list = person->find("script")) {
-      const std::string allowed =
-          fmt::format("a list of -1 (the tool) or object indices 0..{}",
-                      static_cast<int>(s.person.objects.size()) - 1);
+      const std::string allowed = fmt::format("a list of -1 (the tool) or object indices 0..{}",
+                                              static_cast<int>(s.person.objects.size()) - 1);
       if (!list->is_sequence()) list->fail("", list->value_text(), allowed);
       s.person.script.clear();
       for (std::size_t i = 0; i < list->size(); ++i) {
@@ -81,7 +82,8 @@ void read_prediction_loop_scenario(const ConfigNode& node, PredictionLoopScenari
     node.fail("tuned_people", node.value_text("tuned_people"),
               fmt::format("at most people ({})", s.people));
   if (s.person.rest_max < s.person.rest_min || s.person.dwell_max < s.person.dwell_min)
-    node.fail("person", node.value_text("person"), "rest_min <= rest_max and dwell_min <= dwell_max");
+    node.fail("person", node.value_text("person"),
+              "rest_min <= rest_max and dwell_min <= dwell_max");
 }
 
 YAML::Node prediction_loop_to_yaml(const PredictionLoopScenario& s) {

@@ -76,8 +76,9 @@ void PredictionStage::update(runtime::Cycle& c) noexcept {
                                                       : 1.0;
     const bool began = policy_.pauses() > pauses_before;
     if ((out_.decided || began) && events_.size() < events_.capacity())
-      events_.push_back({c.time, out_.onset_time, out_.decided ? out_.intention : prediction::Intention::none,
-                         cmd, began, out_.rms});
+      events_.push_back({c.time, out_.onset_time,
+                         out_.decided ? out_.intention : prediction::Intention::none, cmd, began,
+                         out_.rms});
   }
   // Ramp: a pause stops the reference within stop_time, a resume takes resume_time.
   const double step = c.period / (target_ < rate_ ? p_.stop_time : p_.resume_time);

@@ -48,6 +48,7 @@ struct PredictionStageParams {
     v("hand_timeout", hand_timeout, Range::positive(), "s");
     v("paused_hold", paused_hold, Range::non_negative(), "s");
     v("start_after", start_after, Range::non_negative(), "s");
+
   }
 };
 

@@ -24,7 +24,9 @@ Scenario load_scenario(const std::filesystem::path& path) {
   s.source_file = path;
   s.name = root.text("name", path.stem().string());
   s.description = root.text("description", "");
-  s.type = root.choice("type", s.type, {"cartesian_tracking", "walkthrough", "tool_excitation", "guiding", "scheduling", "coaching", "safety", "prediction_loop"});
+  s.type = root.choice("type", s.type,
+                       {"cartesian_tracking", "walkthrough", "tool_excitation", "guiding",
+                        "scheduling", "coaching", "safety", "prediction_loop"});
   const bool walkthrough = s.type == "walkthrough";
   const bool excitation = s.type == "tool_excitation";
   const bool guiding = s.type == "guiding";
@@ -69,7 +71,8 @@ Scenario load_scenario(const std::filesystem::path& path) {
   } else if (safety) {
     if (auto c = root.find("safety")) read_safety_scenario(*c, s.safety);
     if (prediction_loop)
-      if (auto c = root.find("prediction_loop")) read_prediction_loop_scenario(*c, s.prediction_loop);
+      if (auto c = root.find("prediction_loop"))
+        read_prediction_loop_scenario(*c, s.prediction_loop);
   } else if (coaching) {
     if (auto c = root.find("coaching")) read_coaching_scenario(*c, s.coaching);
     s.duration = coaching_duration(s.coaching);  // the path with its lead and tail

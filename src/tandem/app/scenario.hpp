@@ -137,7 +137,7 @@ struct Scenario {
   SchedulingScenario scheduling;       ///< scheduling (seeds: cell.seed + cycle)
   CoachingScenario coaching;           ///< coaching (thesis ch. 4)
   SafetyScenario safety;               ///< safety (thesis ch. 6; seeds: cell.seed + person)
-  PredictionLoopScenario prediction_loop;  ///< prediction_loop (with `safety`; issue 18)
+  PredictionLoopScenario prediction_loop;           ///< prediction_loop (with `safety`; issue 18)
   std::optional<scheduling::TaskModel> task_model;  ///< scheduling: loaded and validated
   bool operator_enabled = false;
   sim::HandBehaviour operator_behaviour;

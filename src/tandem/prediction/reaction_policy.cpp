@@ -18,7 +18,7 @@ const char* to_string(RobotCommand c) noexcept {
 
 namespace {
 RobotCommand action(const std::string& s) {
-  return s == "pause" ? RobotCommand::pause
+  return s == "pause"  ? RobotCommand::pause
          : s == "slow" ? RobotCommand::slow
                        : RobotCommand::continue_path;
 }

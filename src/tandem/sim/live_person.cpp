@@ -101,10 +101,11 @@ LivePerson::LivePerson(const LivePersonParams& p,
   const auto& b = body_.bone_lengths();
   upper_arm_ = b[bone_index(right ? J::shoulder_right : J::shoulder_left,
                             right ? J::elbow_right : J::elbow_left)];
-  forearm_ = b[bone_index(right ? J::elbow_right : J::elbow_left,
-                          right ? J::wrist_right : J::wrist_left)];
-  forearm_hand_ = forearm_ + b[bone_index(right ? J::wrist_right : J::wrist_left,
-                                          right ? J::hand_right : J::hand_left)];
+  forearm_ =
+      b[bone_index(right ? J::elbow_right : J::elbow_left, right ? J::wrist_right : J::wrist_left)];
+  forearm_hand_ =
+      forearm_ +
+      b[bone_index(right ? J::wrist_right : J::wrist_left, right ? J::hand_right : J::hand_left)];
   std::uniform_real_distribution<double> u(0.0, 2.0 * kPi);
   for (double& ph : tremor_phase_) ph = u(rng_);
   reaches_.reserve(1024);  // a reach every second or two: hours before step() would grow it
@@ -124,7 +125,8 @@ model::SkeletonJoint LivePerson::hand_joint() const noexcept {
 double LivePerson::phase_of(double t) const noexcept {
   const double tau = std::clamp((t - plan_.t0) / plan_.T, 0.0, 1.0);
   const double bump = tau * (1.0 - tau);
-  return minimum_jerk_shape(tau + plan_.asym * bump + plan_.pace * std::sin(2.0 * kPi * tau) * bump);
+  return minimum_jerk_shape(tau + plan_.asym * bump +
+                            plan_.pace * std::sin(2.0 * kPi * tau) * bump);
 }
 
 Vec3 LivePerson::planned_hand(double t) const noexcept {
@@ -232,9 +234,10 @@ void LivePerson::begin_reach(double t, const Vec3& tool, const std::vector<Vec3>
     const Vec3 d = tool - x;
     return d.norm() <= p_.tool_standoff ? x : Vec3(tool - p_.tool_standoff * d.normalized());
   };
-  const Vec3 goal = next_ == LiveTarget::tool     ? tool_goal(from)
-                    : next_ == LiveTarget::object ? person_.objects[static_cast<std::size_t>(next_object_)]
-                                                  : person_.home;
+  const Vec3 goal = next_ == LiveTarget::tool ? tool_goal(from)
+                    : next_ == LiveTarget::object
+                        ? person_.objects[static_cast<std::size_t>(next_object_)]
+                        : person_.home;
   bool went_round = false;
   const bool blocked = next_ != LiveTarget::tool && in_the_way(from, goal, robot);
   if (phase_ != Phase::waiting) {

@@ -48,10 +48,10 @@ struct LivePersonParams {
   /// object, a chain to the next entry when that is an object too and chance allows). Empty:
   /// drawn — from home the tool with tool_probability, else an object, uniformly.
   std::vector<int> script;
-  double object_jitter = 0.02;     ///< m
-  double tool_probability = 0.35;  ///< of reaches leaving home (drawn script)
-  double chain_probability = 0.2;  ///< at an object, chance to go on to another one
-  double initial_rest = 1.5;       ///< s at home at the start
+  double object_jitter = 0.02;              ///< m
+  double tool_probability = 0.35;           ///< of reaches leaving home (drawn script)
+  double chain_probability = 0.2;           ///< at an object, chance to go on to another one
+  double initial_rest = 1.5;                ///< s at home at the start
   double rest_min = 0.8, rest_max = 2.0;    ///< s at home between reaches
   double dwell_min = 0.3, dwell_max = 0.9;  ///< s at a target (holding still)
   /// m: a reach for the tool ends this far short of the tool point (hand joint to TCP, along
@@ -103,25 +103,25 @@ struct LivePersonParams {
 struct LiveReach {
   int index = 0;
   LiveTarget target = LiveTarget::home;
-  int object = -1;                ///< object index (target object)
-  double t_request = 0.0;         ///< s, when the person wanted to start
+  int object = -1;                    ///< object index (target object)
+  double t_request = 0.0;             ///< s, when the person wanted to start
   double t_start = 0.0, t_end = 0.0;  ///< s, hand leaves / arrives
-  double dwell_end = 0.0;         ///< s, end of the hold at the target
-  double duration = 0.0;          ///< s, t_end − t_start
-  Vec3 from{Vec3::Zero()};        ///< m
-  Vec3 to{Vec3::Zero()};          ///< m, where the hand arrived (for the tool: re-targeted)
-  double peak_speed = 0.0;        ///< m/s, of the hand joint over the steps (tremor included)
-  bool waited = false;            ///< the robot was in the way at the start
-  bool went_round = false;        ///< it still was after max_wait: the arc went over it
+  double dwell_end = 0.0;             ///< s, end of the hold at the target
+  double duration = 0.0;              ///< s, t_end − t_start
+  Vec3 from{Vec3::Zero()};            ///< m
+  Vec3 to{Vec3::Zero()};              ///< m, where the hand arrived (for the tool: re-targeted)
+  double peak_speed = 0.0;            ///< m/s, of the hand joint over the steps (tremor included)
+  bool waited = false;                ///< the robot was in the way at the start
+  bool went_round = false;            ///< it still was after max_wait: the arc went over it
 };
 
 /// The live person (see the file comment). Not real-time code (the simulator's).
 class LivePerson final : public HumanSource {
  public:
   /// Validates (ConfigError naming the field), draws the person from p.seed.
-  explicit LivePerson(const LivePersonParams& p,
-                      const std::array<double, model::kBones.size()>& bone_lengths =
-                          default_adult_bone_lengths());
+  explicit LivePerson(
+      const LivePersonParams& p,
+      const std::array<double, model::kBones.size()>& bone_lengths = default_adult_bone_lengths());
 
   /// Advances the person to time t (s, increasing): `tool` is the robot's live tool point
   /// (TCP, m), `robot` points on the robot (e.g. capsule end points) for the in-the-way test.
