@@ -5,19 +5,20 @@
 
 #include <fmt/format.h>
 
+#include "tandem/app/coaching_runner.hpp"
+#include "tandem/app/excitation_runner.hpp"
+#include "tandem/app/guiding_runner.hpp"
+#include "tandem/app/prediction_loop_runner.hpp"
 #include "tandem/app/report_html.hpp"
+#include "tandem/app/run_mcap.hpp"
 #include "tandem/app/run_output.hpp"
+#include "tandem/app/safety_runner.hpp"
+#include "tandem/app/scheduling_runner.hpp"
 #include "tandem/app/sim_run.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/app/tracking_controller.hpp"
-#include "tandem/app/walkthrough_runner.hpp"
 #include "tandem/app/walkthrough_rsi.hpp"
-#include "tandem/app/excitation_runner.hpp"
-#include "tandem/app/guiding_runner.hpp"
-#include "tandem/app/coaching_runner.hpp"
-#include "tandem/app/safety_runner.hpp"
-#include "tandem/app/scheduling_runner.hpp"
-#include "tandem/app/run_mcap.hpp"
+#include "tandem/app/walkthrough_runner.hpp"
 #include "tandem/core/so3.hpp"
 #include "tandem/runtime/recorder.hpp"
 #include "tandem/runtime/sim_rig.hpp"
@@ -240,6 +241,16 @@ Scenario with_options(Scenario s, const RunOptions& o) {
                                     2 * s.trajectory.ramp_time));
     s.duration = *o.duration;
   }
+  if ((o.configurations || o.people) && s.type != "prediction_loop")
+    throw ConfigError("--configs/--people", "type", s.type, "a prediction_loop scenario");
+  if (o.configurations)
+    s.prediction_loop.configurations = parse_configurations(*o.configurations, "--configs");
+  if (o.people) {
+    if (*o.people < 1 || *o.people > 1000)
+      throw ConfigError("--people", "people", std::to_string(*o.people), "1..1000");
+    s.prediction_loop.people = *o.people;
+    s.prediction_loop.tuned_people = std::min(s.prediction_loop.tuned_people, *o.people);
+  }
   return s;
 }
 
@@ -254,6 +265,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   if (s.type == "guiding") return run_guiding(s, o);
   if (s.type == "scheduling") return run_scheduling(s, o);
   if (s.type == "safety") return run_safety(s, o);
+  if (s.type == "prediction_loop") return run_prediction_loop(s, o);
   if (s.type == "coaching") return run_coaching(s, o);
   const model::RobotDescription& robot = s.robot_description;
   const Pose X_flange_tcp =
