@@ -91,6 +91,12 @@ endforeach()
 # all on this 2-core machine; tests/golden/README.md); ctest label "golden".
 # TANDEM_GOLDEN_SEEDS narrows them if CI needs the time (e.g. -DTANDEM_GOLDEN_SEEDS=1).
 set(TANDEM_GOLDEN_SEEDS "1;2;3" CACHE STRING "seeds of the golden summary tests")
+# The slowest goldens (16-30 s a run on this 2-core machine) run only as their seed-1 "full" run
+# by default, to keep `bash .ci/run` under its 20 minutes; -DTANDEM_GOLDEN_ALL=ON runs them all
+# (before a release, or after a change to their runner). tests/golden/README.md.
+set(TANDEM_GOLDEN_SLOW "safety-pick-place;safety-pick-place-ideal-tracking;scheduling-elevator-panel"
+    CACHE STRING "scenarios whose goldens other than the full run are left to TANDEM_GOLDEN_ALL")
+option(TANDEM_GOLDEN_ALL "Run every golden summary test, the slow ones too" OFF)
 file(GLOB TANDEM_GOLDEN_SUMMARIES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/golden/*.json)
 foreach(golden ${TANDEM_GOLDEN_SUMMARIES})
   get_filename_component(name ${golden} NAME_WE)
@@ -104,6 +110,9 @@ foreach(golden ${TANDEM_GOLDEN_SUMMARIES})
     set(full TRUE)
   endif()
   if(NOT seed IN_LIST TANDEM_GOLDEN_SEEDS AND NOT full)
+    continue()
+  endif()
+  if(stem IN_LIST TANDEM_GOLDEN_SLOW AND NOT full AND NOT TANDEM_GOLDEN_ALL)
     continue()
   endif()
   if(full)
