@@ -37,6 +37,7 @@ find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)  # the live server's io thread
 find_package(orocos_kdl REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(mujoco REQUIRED)
@@ -81,7 +82,8 @@ set(TANDEM_UNITY_SKIP
     scheduling/line_simulation.cpp scheduling/milp_scheduler.cpp scheduling/replan.cpp
     scheduling/schedule.cpp
     interaction/test/tool_identification_test.cpp app/schedule_command.cpp
-    app/scheduling_runner.cpp)
+    app/scheduling_runner.cpp
+    app/live_server.cpp)  # Boost.Beast: in this one translation unit only (deps.md, 14 s / 550 MB)
 list(TRANSFORM TANDEM_UNITY_SKIP PREPEND ${PROJECT_SOURCE_DIR}/src/tandem/)
 foreach(f ${TANDEM_UNITY_SKIP})
   if(NOT EXISTS ${f})

@@ -8,12 +8,14 @@
 
 #include "tandem/app/driver_choice.hpp"
 #include "tandem/app/excitation_runner.hpp"
+#include "tandem/app/live_run.hpp"
 #include "tandem/app/oscillation_study.hpp"
 #include "tandem/app/prediction_commands.hpp"
 #include "tandem/app/rt_check_command.hpp"
 #include "tandem/app/rsi_commands.hpp"
 #include "tandem/app/scenario_runner.hpp"
 #include "tandem/app/schedule_command.hpp"
+#include "tandem/app/serve_command.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/app/threshold_tuning.hpp"
 #include "tandem/interaction/tool_identification.hpp"
@@ -35,6 +37,9 @@ struct CommonRunFlags {
   std::optional<double> duration;
   std::string driver = "sim";  // `run` only
   std::string robot;
+  bool live = false;  // `run --live` and its options
+  app::LiveRunOptions live_options;
+  std::string tap_times;
 };
 
 void add_run_flags(CLI::App* cmd, CommonRunFlags& f) {
@@ -56,12 +61,24 @@ int run_one(const std::filesystem::path& file, const CommonRunFlags& f) {
   o.progress = !f.json;
   // Everything is loaded and validated before a folder is made or a step is taken.
   const app::Scenario s = app::with_options(app::load_scenario(file), o);
-  const app::RunResult r = app::run_scenario(s, o);
+  std::string live_stats;
+  app::RunResult r;
+  if (f.live) {
+    app::LiveRunOptions l = f.live_options;
+    l.json = f.json;
+    l.tap_times_csv = f.tap_times;
+    app::LiveRunResult lr = app::run_live(s, o, l);
+    r = std::move(lr.run);
+    live_stats = std::move(lr.stats_json);
+  } else {
+    r = app::run_scenario(s, o);
+  }
   if (f.json)
     std::cout << r.to_json().dump() << std::endl;
   else
     std::cout << app::format_metrics_table(r) << "  report: " << (r.folder / "report.html").string()
               << std::endl;
+  if (!live_stats.empty()) std::cout << live_stats << std::endl;
   return r.passed() ? kOk : kChecksFailed;
 }
 
@@ -220,6 +237,24 @@ int main(int argc, char** argv) {
                   "controller over RSI, needs --robot)")
       ->capture_default_str();
   run->add_option("--robot", run_flags.robot, "HOST:PORT of the robot controller (--driver rsi)");
+  run->add_flag("--live", run_flags.live,
+                "stream the run live (Foxglove WebSocket + our page, docs/live-view.md), paced to\n"
+                "real time; first line: where it listens, last line: the server's counters (JSON)");
+  run->add_option("--port", run_flags.live_options.port, "--live: TCP port (0: any free port)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  run->add_option("--bind", run_flags.live_options.bind,
+                  "--live: address to listen on (127.0.0.1: this machine only)")
+      ->capture_default_str();
+  run->add_option("--live-wait", run_flags.live_options.wait_clients,
+                  "--live: wait for this many subscribed clients (at most 60 s) before the run")
+      ->check(CLI::Range(0, 1000));
+  run->add_option("--live-pace", run_flags.live_options.pace, "--live: x real time")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 1000.0));
+  run->add_option("--live-tap-times", run_flags.tap_times,
+                  "--live: write channel, log time and wall time (ns) of every streamed message to\n"
+                  "this CSV (latency measurements, scripts/live-latency.cjs)");
 
   std::string id_log;
   bool id_json = false;
@@ -271,6 +306,7 @@ int main(int argc, char** argv) {
 
   app::add_prediction_commands(cli);
   app::add_rt_check_command(cli);
+  app::add_serve_command(cli);
   app::add_rsi_commands(cli);
 
   app::ScheduleOptions sched_opts;
@@ -318,6 +354,7 @@ int main(int argc, char** argv) {
     if (*schedule) return app::run_schedule_command(sched_opts);
     if (const auto rc = app::run_prediction_command()) return *rc;
     if (const auto rc = app::run_rt_check_command()) return *rc;
+    if (const auto rc = app::run_serve_command()) return *rc;
     if (const auto rc = app::run_rsi_command()) return *rc;
   } catch (const ConfigError& e) {
     // Every bad-input path of every command ends here: the loaders and option checks throw

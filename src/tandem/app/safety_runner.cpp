@@ -5,6 +5,9 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include <fmt/format.h>
 
@@ -23,7 +26,9 @@
 #include "tandem/model/capsule_distance.hpp"
 #include "tandem/model/human_body.hpp"
 #include "tandem/runtime/latest.hpp"
+#include "tandem/runtime/log_channel.hpp"
 #include "tandem/runtime/recorder.hpp"
+#include "tandem/runtime/recorder_tap.hpp"
 #include "tandem/runtime/sim_rig.hpp"
 #include "tandem/sim/cell.hpp"
 #include "tandem/sim/mujoco_clearance.hpp"
@@ -199,6 +204,8 @@ class SafetyTruth : public runtime::Stage {
   }
   /// The 50 Hz trace (moved out; call after finish()).
   std::unique_ptr<runtime::Recorder> take_trace() { return std::move(trace_); }
+  /// The trace while it records (the live tap reads its committed rows).
+  const runtime::Recorder& trace() const { return *trace_; }
 
  private:
   bool occluded(double t) const {
@@ -241,6 +248,50 @@ class SafetyTruth : public runtime::Stage {
   double dev_sq_ = 0.0, err_sq_ = 0.0, hand_error_ = NAN;
   long err_n_ = 0;
   Vec3 last_tip_{Vec3::Zero()};
+};
+
+/// `--live`: the trace's rows as /plot/safety messages to the live sink while the run records
+/// them (a RecorderTap thread; the loop is untouched). Stops and sends the rows left when
+/// destroyed: after the trace's last row is committed (SafetyTruth::finish), so it goes too.
+class LiveSafetyTap {
+ public:
+  LiveSafetyTap(runtime::LogSink& sink, const runtime::Recorder& trace, double d_s)
+      : sink_(sink), d_s_(d_s), tap_(trace, [this](const runtime::Recorder& r, std::size_t i) {
+          row(r, i);
+        }) {
+    runtime::LogChannel c;
+    c.id = kSafetyPlotChannel;
+    c.topic = "/plot/safety";
+    c.schema_name = "tandem.SafetyPlot";
+    c.schema = R"({"type":"object","properties":{"t":{"type":"number"},"clearance_m":{"type":["number","null"]},"clearance_mujoco_m":{"type":["number","null"]},"d_s_m":{"type":"number"},"rate":{"type":["number","null"]},"mode":{"type":["number","null"]}}})";
+    sink_.add_channel(c);
+    t_ = trace.channel("t"), clearance_ = trace.channel("clearance_m");
+    mujoco_ = trace.channel("clearance_mujoco_m"), rate_ = trace.channel("rate");
+    mode_ = trace.channel("mode");
+    tap_.start();
+  }
+  ~LiveSafetyTap() { tap_.stop(); }
+  LiveSafetyTap(const LiveSafetyTap&) = delete;
+  LiveSafetyTap& operator=(const LiveSafetyTap&) = delete;
+
+ private:
+  static constexpr std::uint16_t kSafetyPlotChannel = 4;  // docs/live-view.md's /plot/safety
+  void row(const runtime::Recorder& r, std::size_t i) {
+    const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+    const double t = r.at(i, t_);
+    const nlohmann::json m{{"t", t},
+                           {"clearance_m", num(r.at(i, clearance_))},
+                           {"clearance_mujoco_m", num(r.at(i, mujoco_))},
+                           {"d_s_m", d_s_},
+                           {"rate", num(r.at(i, rate_))},
+                           {"mode", num(r.at(i, mode_))}};
+    sink_.write({kSafetyPlotChannel, static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * 1e9)),
+                 m.dump()});
+  }
+  runtime::LogSink& sink_;
+  double d_s_;
+  std::size_t t_ = 0, clearance_ = 0, mujoco_ = 0, rate_ = 0, mode_ = 0;
+  runtime::RecorderTap tap_;
 };
 
 struct MethodSummary {
@@ -374,6 +425,9 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
 
   std::vector<RunStats> stats;
   std::vector<std::unique_ptr<runtime::Recorder>> traces;  // person 0 of each method
+  const std::string live_method =
+      std::find(sc.methods.begin(), sc.methods.end(), "cbf") != sc.methods.end() ? "cbf"
+                                                                                 : sc.methods.front();
   for (const auto& name : sc.methods) {
     const SafetyMethod method = parse_safety_method(name);
     for (int k = 0; k < sc.people; ++k) {
@@ -405,9 +459,17 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
           .add(governor)
           .add(truth)
           .add(o.stages_after);
-      run_with_progress(rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress,
-                        s.duration, std::lround(s.duration / cell.physics_dt()));
+      // --live: this run (the one run.mcap holds) streams while it runs, paced to real time.
+      const bool live = o.live != nullptr && k == 0 && name == live_method;
+      std::optional<LiveSafetyTap> tap;
+      if (live) tap.emplace(*o.live, truth.trace(), sc.filter.barriers.barrier.safety_distance);
+      const runtime::SimRunStats run_stats = run_with_progress(
+          rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
+          std::lround(s.duration / cell.physics_dt()), {}, 200, live ? o.live_pace : 0.0,
+          live ? o.live_lateness : nullptr);
+      if (live && o.live_overruns) *o.live_overruns = run_stats.overruns;
       stats.push_back(truth.finish());
+      tap.reset();
       if (k == 0) traces.push_back(truth.take_trace());
     }
   }

@@ -14,6 +14,8 @@
 
 namespace tandem::runtime {
 class Stage;
+class LogSink;
+class JitterHistogram;
 }
 
 namespace tandem::app {
@@ -31,6 +33,14 @@ struct RunOptions {
   /// Tests: stages run before and after a ported runner's own ones each period (not owned),
   /// e.g. to count the allocations of exactly the runner's stages.
   std::vector<runtime::Stage*> stages_before, stages_after;
+  /// `tandem run --live`: the channels of the run that run.mcap holds go to this sink while
+  /// it runs (through a RecorderTap, off the loop), and that run is paced to `live_pace` x
+  /// real time. Not owned; null: no live stream (and no pacing). Safety scenarios only so far.
+  runtime::LogSink* live = nullptr;
+  double live_pace = 1.0;
+  /// Filled by the live run when not null: its pacing (wake-up lateness, ns) and overruns.
+  runtime::JitterHistogram* live_lateness = nullptr;
+  long* live_overruns = nullptr;
 };
 
 struct MetricValue {

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+
+#include "tandem/runtime/monotonic_clock.hpp"
 
 namespace tandem::runtime {
 
@@ -77,10 +80,20 @@ SimRunStats SimExecutor::run(const SimRunLimits& l) {
   SimRunStats s;
   const auto t0 = std::chrono::steady_clock::now();
   const long every = std::max(1L, l.progress_every);
+  const std::int64_t start_ns = monotonic_now_ns();
   for (long k = 0; k < l.max_steps; ++k) {
     if (l.done && l.done()) break;
     cell_.step();
     ++s.steps;
+    if (l.pace > 0.0) {
+      const std::int64_t due = start_ns + std::llround(cell_.time() / l.pace * 1e9);
+      if (monotonic_now_ns() > due) {
+        ++s.overruns;
+      } else {
+        sleep_until_ns(due);
+        if (l.lateness) l.lateness->add(monotonic_now_ns() - due);
+      }
+    }
     if (l.progress && cell_.steps() % every == 0)
       l.progress(l.expected_time > 0 ? std::min(1.0, cell_.time() / l.expected_time)
                                      : static_cast<double>(k) / static_cast<double>(l.max_steps));

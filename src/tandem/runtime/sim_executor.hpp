@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "tandem/runtime/event_log.hpp"
+#include "tandem/runtime/jitter_histogram.hpp"
 #include "tandem/runtime/rate_group.hpp"
 #include "tandem/runtime/sim_driver.hpp"
 #include "tandem/runtime/stage.hpp"
@@ -30,6 +31,7 @@ struct SimRunStats {
   double sim_time = 0.0;   ///< s, cell time at the end
   double wall_time = 0.0;  ///< s, of the stepping loop
   long steps = 0;          ///< physics steps taken
+  long overruns = 0;       ///< paced runs: steps whose work ended past their deadline
   double real_time_factor() const noexcept { return sim_time / (wall_time > 1e-9 ? wall_time : 1e-9); }
 };
 
@@ -41,6 +43,13 @@ struct SimRunLimits {
   double expected_time = 0.0;          ///< s, for the progress fraction (0: max_steps)
   long progress_every = 200;           ///< physics steps between progress calls
   std::function<void(double)> progress;  ///< fraction in [0, 1]
+  /// > 0: paced to the wall clock at this multiple of real time (`tandem run --live`): the step
+  /// that reaches cell time t is due at start + t / pace (monotonic clock, absolute sleeps); a
+  /// step whose work ends past its deadline is an overrun (no sleep, no catch-up skipped).
+  /// 0: as fast as it goes (every other run; deterministic either way: pacing only sleeps).
+  double pace = 0.0;
+  /// Paced runs: how late each wake-up was against its deadline (not owned; may be null).
+  JitterHistogram* lateness = nullptr;
 };
 
 class SimExecutor final : public SimDriver::PeriodHook {
