@@ -299,6 +299,7 @@ struct LiveServer::Impl {
         res.set(http::field::sec_websocket_protocol, kSubprotocol);
       }));
       c->ws.read_message_max(impl.options.max_client_message);
+      c->ws.auto_fragment(false);  // one frame per message: fewer writes for the big /scene ones
       Impl& owner = impl;
       c->ws.async_accept(req, [&owner, c](beast::error_code accept_ec) {
         if (accept_ec) return;

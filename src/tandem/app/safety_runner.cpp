@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "tandem/app/log_channels.hpp"
 #include "tandem/app/pick_place_source.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/run_folder.hpp"
@@ -187,6 +188,7 @@ class SafetyTruth : public runtime::Stage {
                             ref.y(),
                             ref.z()};
       trace_->add_row(row, std::size(row));
+      trace_->commit();  // visible to a live tap now, not only at the next row (an atomic store)
     }
   }
 
@@ -259,12 +261,7 @@ class LiveSafetyTap {
       : sink_(sink), d_s_(d_s), tap_(trace, [this](const runtime::Recorder& r, std::size_t i) {
           row(r, i);
         }) {
-    runtime::LogChannel c;
-    c.id = kSafetyPlotChannel;
-    c.topic = "/plot/safety";
-    c.schema_name = "tandem.SafetyPlot";
-    c.schema = R"({"type":"object","properties":{"t":{"type":"number"},"clearance_m":{"type":["number","null"]},"clearance_mujoco_m":{"type":["number","null"]},"d_s_m":{"type":"number"},"rate":{"type":["number","null"]},"mode":{"type":["number","null"]}}})";
-    sink_.add_channel(c);
+    sink_.add_channel(log_channel(Topic::safety_plot));
     t_ = trace.channel("t"), clearance_ = trace.channel("clearance_m");
     mujoco_ = trace.channel("clearance_mujoco_m"), rate_ = trace.channel("rate");
     mode_ = trace.channel("mode");
@@ -275,18 +272,16 @@ class LiveSafetyTap {
   LiveSafetyTap& operator=(const LiveSafetyTap&) = delete;
 
  private:
-  static constexpr std::uint16_t kSafetyPlotChannel = 4;  // docs/live-view.md's /plot/safety
+  /// The message run.mcap's /plot/safety holds for the row (csv_number: the CSV's values).
   void row(const runtime::Recorder& r, std::size_t i) {
-    const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
     const double t = r.at(i, t_);
-    const nlohmann::json m{{"t", t},
-                           {"clearance_m", num(r.at(i, clearance_))},
-                           {"clearance_mujoco_m", num(r.at(i, mujoco_))},
-                           {"d_s_m", d_s_},
-                           {"rate", num(r.at(i, rate_))},
-                           {"mode", num(r.at(i, mode_))}};
-    sink_.write({kSafetyPlotChannel, static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * 1e9)),
-                 m.dump()});
+    const nlohmann::json m{{"t", csv_number(t)},
+                           {"clearance_m", csv_number(r.at(i, clearance_))},
+                           {"clearance_mujoco_m", csv_number(r.at(i, mujoco_))},
+                           {"d_s_m", csv_number(d_s_)},
+                           {"rate", csv_number(r.at(i, rate_))},
+                           {"mode", csv_number(r.at(i, mode_))}};
+    sink_.write({static_cast<std::uint16_t>(Topic::safety_plot), log_time_ns(t), m.dump()});
   }
   runtime::LogSink& sink_;
   double d_s_;

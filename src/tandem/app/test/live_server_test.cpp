@@ -68,26 +68,30 @@ class RawClient {
     int opcode = -1;
     std::string payload;
   };
-  /// The next frame from the server (unmasked), opcode -1 on error or timeout.
+  /// The next message from the server (unmasked; fragments joined), opcode -1 on error or
+  /// timeout.
   Frame read_frame() {
-    unsigned char h[2];
-    if (!read_exact(h, 2)) return {};
-    std::uint64_t n = h[1] & 0x7f;
-    if (n == 126) {
-      unsigned char e[2];
-      if (!read_exact(e, 2)) return {};
-      n = (std::uint64_t{e[0]} << 8) | e[1];
-    } else if (n == 127) {
-      unsigned char e[8];
-      if (!read_exact(e, 8)) return {};
-      n = 0;
-      for (unsigned char b : e) n = (n << 8) | b;
-    }
     Frame f;
-    f.opcode = h[0] & 0x0f;
-    f.payload.resize(n);
-    if (n > 0 && !read_exact(reinterpret_cast<unsigned char*>(f.payload.data()), n)) return {};
-    return f;
+    for (bool first = true;; first = false) {
+      unsigned char h[2];
+      if (!read_exact(h, 2)) return {};
+      std::uint64_t n = h[1] & 0x7f;
+      if (n == 126) {
+        unsigned char e[2];
+        if (!read_exact(e, 2)) return {};
+        n = (std::uint64_t{e[0]} << 8) | e[1];
+      } else if (n == 127) {
+        unsigned char e[8];
+        if (!read_exact(e, 8)) return {};
+        n = 0;
+        for (unsigned char b : e) n = (n << 8) | b;
+      }
+      if (first) f.opcode = h[0] & 0x0f;
+      const std::size_t at = f.payload.size();
+      f.payload.resize(at + n);
+      if (n > 0 && !read_exact(reinterpret_cast<unsigned char*>(f.payload.data() + at), n)) return {};
+      if (h[0] & 0x80) return f;  // FIN
+    }
   }
 
  private:

@@ -190,7 +190,10 @@ std::vector<std::string> start_tags(std::string_view s, std::string_view name) {
 }
 
 std::string attr(std::string_view tag, std::string_view name) {
-  const std::string key = " " + std::string(name) + "=\"";
+  // Appended, not " " + std::string(name): GCC 12's -Wstringop-overflow misfires on that in
+  // some unity batches.
+  std::string key = " ";
+  key.append(name).append("=\"");
   const std::size_t pos = tag.find(key);
   if (pos == std::string_view::npos) {
     return "";

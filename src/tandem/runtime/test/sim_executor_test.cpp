@@ -82,6 +82,33 @@ TEST(SimExecutor, RunsBitIdenticallyToTheCellsOwnControllerLoop) {
   EXPECT_EQ(events.total(), 0u);
 }
 
+TEST(SimExecutor, PacedRunsTheSameStepsNoFasterThanThePaceAndAccountsForEveryStep) {
+  const Robot r;
+  SimRunStats stats[2];
+  JointVec q[2];
+  JitterHistogram lateness;
+  for (int paced = 0; paced < 2; ++paced) {
+    sim::Cell cell(r.robot, r.tool, {}, true, grasp_between(0.1, 0.3));
+    SimDriver driver(cell, kPeriod);
+    WaveStage stage(r.robot.home);
+    Pipeline pipeline;
+    pipeline.add(stage);
+    EventLog events;
+    SimExecutor exec(cell, driver, pipeline, events);
+    exec.start(r.robot.home);
+    SimRunLimits limits;
+    limits.max_steps = 400;  // 0.2 s of cell time
+    if (paced) limits.pace = 4.0, limits.lateness = &lateness;  // 50 ms of wall time at least
+    stats[paced] = exec.run(limits);
+    q[paced] = cell.true_q();
+  }
+  EXPECT_EQ(q[1], q[0]);  // pacing only sleeps
+  EXPECT_EQ(stats[0].overruns, 0);
+  EXPECT_GE(stats[1].wall_time, 0.2 / 4.0);
+  // Every paced step was either on time (its lateness counted) or an overrun.
+  EXPECT_EQ(static_cast<long>(lateness.count()) + stats[1].overruns, stats[1].steps);
+}
+
 TEST(SimDriver, MeasuresWhatTheRobotWouldReportAndEnablingFromTheScript) {
   const Robot r;
   sim::Cell cell(r.robot, r.tool, {}, true, grasp_between(0.1, 0.3));
