@@ -1,6 +1,7 @@
 #include "tandem/app/run_log.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <stdexcept>
 
@@ -10,10 +11,17 @@
 
 namespace tandem::app {
 
+bool PeriodPicker::take(double t_s) {
+  if (t_s < next_ - 1e-9) return false;  // 1 ns of slack: row times are sums of periods
+  next_ = period_ > 0.0 ? (std::floor(t_s / period_ + 1e-6) + 1.0) * period_ : t_s;
+  return true;
+}
+
 void RunLog::add_channel(const runtime::LogChannel& channel) {
   for (const auto& c : channels_)
     if (c.id == channel.id) return;
   channels_.push_back(channel);
+  if (forward_) forward_->add_channel(channel);
 }
 
 bool RunLog::has_channel(Topic topic) const {
@@ -24,7 +32,9 @@ bool RunLog::has_channel(Topic topic) const {
 void RunLog::add(Topic topic, double t_s, const nlohmann::json& message) {
   if (!has_channel(topic))
     throw std::logic_error(fmt::format("RunLog: a message on channel {} before the channel", static_cast<int>(topic)));
-  messages_.push_back({static_cast<std::uint16_t>(topic), log_time_ns(t_s), message.dump()});
+  runtime::LogMessage m{static_cast<std::uint16_t>(topic), log_time_ns(t_s), message.dump()};
+  if (forward_) forward_->write(m);
+  if (keep_) messages_.push_back(std::move(m));
 }
 
 void RunLog::add_events(const runtime::EventLog& events) {
@@ -37,7 +47,8 @@ void RunLog::add_events(const runtime::EventLog& events) {
   }
 }
 
-void RunLog::add_signals(const runtime::Recorder& signals, const InteractionFields& fields) {
+void RunLog::add_signals(const runtime::Recorder& signals, const InteractionFields& fields,
+                         double signals_period_s) {
   const std::vector<std::string>& columns = signals.channels();
   add_channel(signals_channel(columns));
   const std::size_t t = signals.channel("t");
@@ -45,11 +56,14 @@ void RunLog::add_signals(const runtime::Recorder& signals, const InteractionFiel
   for (const auto& [field, column] : fields.columns) mapped.emplace_back(field, signals.channel(column));
   const bool interaction = !mapped.empty() || !fields.constants.empty();
   if (interaction) add_channel(log_channel(Topic::interaction));
+  PeriodPicker every(signals_period_s);
   for (std::size_t i = 0; i < signals.rows(); ++i) {
     const double time = signals.at(i, t);
-    nlohmann::json row = nlohmann::json::object();
-    for (std::size_t c = 0; c < columns.size(); ++c) row[columns[c]] = csv_number(signals.at(i, c));
-    add(Topic::signals, time, row);
+    if (every.take(time)) {
+      nlohmann::json row = nlohmann::json::object();
+      for (std::size_t c = 0; c < columns.size(); ++c) row[columns[c]] = csv_number(signals.at(i, c));
+      add(Topic::signals, time, row);
+    }
     if (!interaction) continue;
     nlohmann::json m = {{"t", csv_number(time)}};
     for (const auto& [field, c] : mapped) m[field] = csv_number(signals.at(i, c));
