@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tandem/app/live_server.hpp"
+#include "tandem/app/log_channels.hpp"
 #include "tandem/core/config.hpp"
 #include "tandem/runtime/jitter_histogram.hpp"
 
@@ -28,6 +29,10 @@ LiveRunResult run_live(const Scenario& s, RunOptions o, const LiveRunOptions& l)
   so.metadata = {{"tandem.mode", "live"}, {"tandem.scenario", s.name}};
   so.keep_tap_times = !l.tap_times_csv.empty();
   LiveServer server(so);
+  // The safety run's channels (its run.mcap's), advertised now so that clients subscribe before
+  // the first message instead of missing it.
+  for (const Topic t : {Topic::scene, Topic::tf, Topic::capsules, Topic::safety_plot, Topic::events})
+    server.add_channel(log_channel(t));
   std::cout << listening_line(server, l.json, "the live run of " + s.name) << std::endl;
   if (l.wait_clients > 0) {
     const auto t0 = std::chrono::steady_clock::now();

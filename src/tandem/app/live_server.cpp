@@ -508,6 +508,10 @@ std::string LiveServer::url() const {
 void LiveServer::add_channel(const runtime::LogChannel& channel) {
   Impl& m = *impl_;
   std::lock_guard g(m.mutex);
+  if (const auto it = m.channels.find(channel.id);
+      it != m.channels.end() && it->second.topic == channel.topic &&
+      it->second.schema == channel.schema && it->second.schema_name == channel.schema_name)
+    return;  // the same channel again (a live run advertises its channels before it starts)
   m.channels[channel.id] = channel;
   const OutFrame f =
       text_frame({{"op", "advertise"}, {"channels", json::array({channel_json(channel)})}});

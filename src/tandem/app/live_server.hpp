@@ -82,7 +82,8 @@ class LiveServer final : public runtime::LogSink {
   int port() const;
   std::string url() const;  ///< http://ADDR:PORT/
 
-  /// Advertises the channel to every client (and to clients that connect later).
+  /// Advertises the channel to every client (and to clients that connect later); the same
+  /// channel again is ignored, a changed one advertised again.
   void add_channel(const runtime::LogChannel& channel) override;
   /// Queues the message for every client subscribed to its channel; never waits.
   void write(const runtime::LogMessage& message) override;

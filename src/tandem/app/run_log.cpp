@@ -24,6 +24,13 @@ void RunLog::add_channel(const runtime::LogChannel& channel) {
   if (forward_) forward_->add_channel(channel);
 }
 
+void RunLog::forward_to(runtime::LogSink* sink, bool keep) {
+  forward_ = sink;
+  keep_ = keep;
+  if (forward_)
+    for (const auto& c : channels_) forward_->add_channel(c);
+}
+
 bool RunLog::has_channel(Topic topic) const {
   const auto id = static_cast<std::uint16_t>(topic);
   return std::any_of(channels_.begin(), channels_.end(), [&](const auto& c) { return c.id == id; });

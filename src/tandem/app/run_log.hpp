@@ -66,12 +66,10 @@ class RunLog {
   std::size_t size() const { return messages_.size(); }
   const std::vector<runtime::LogChannel>& channels() const { return channels_; }
 
-  /// A live stream (`tandem run --live`): every channel and message added from now on also goes
-  /// to `sink` as it is added (not owned; null: none); `keep` false: only there, not kept.
-  void forward_to(runtime::LogSink* sink, bool keep = true) {
-    forward_ = sink;
-    keep_ = keep;
-  }
+  /// A live stream (`tandem run --live`): the channels added so far go to `sink` now, and
+  /// every channel and message added from now on as it is added (not owned; null: none);
+  /// `keep` false: messages go only there, not kept.
+  void forward_to(runtime::LogSink* sink, bool keep = true);
 
  private:
   runtime::LogSink* forward_ = nullptr;

@@ -103,6 +103,35 @@ TEST(RunLog, PeriodPickerTakesTheFirstRowOfEachPeriod) {
   EXPECT_TRUE(all.take(0.0) && all.take(0.0) && all.take(1e-9));
 }
 
+/// What a live sink got.
+struct SeenSink : runtime::LogSink {
+  std::vector<std::uint16_t> channels;
+  std::vector<runtime::LogMessage> messages;
+  void add_channel(const runtime::LogChannel& c) override { channels.push_back(c.id); }
+  void write(const runtime::LogMessage& m) override { messages.push_back(m); }
+};
+
+TEST(RunLog, ForwardsChannelsBeforeAndAfterAndEveryMessageAsItIsAdded) {
+  RunLog log;
+  log.add_channel(log_channel(Topic::safety_plot));  // before forward_to: sent by it
+  SeenSink sink;
+  log.forward_to(&sink, /*keep=*/false);
+  log.add_channel(log_channel(Topic::events));
+  log.add_channel(log_channel(Topic::events));  // once
+  log.add(Topic::events, 0.5, event_message(0.5, "mode", "ok"));
+  log.add(Topic::safety_plot, 0.25, {{"t", 0.25}});
+  EXPECT_EQ(sink.channels, (std::vector<std::uint16_t>{4, 8}));
+  ASSERT_EQ(sink.messages.size(), 2u);
+  EXPECT_EQ(sink.messages[0].channel, 8);  // in the order added, not sorted: it is live
+  EXPECT_EQ(sink.messages[0].log_time_ns, 500'000'000u);
+  EXPECT_EQ(sink.messages[1].data, R"({"t":0.25})");
+  EXPECT_EQ(log.size(), 0u);  // keep = false
+  log.forward_to(nullptr);
+  log.add(Topic::events, 1.0, event_message(1.0, "mode", "stop"));
+  EXPECT_EQ(sink.messages.size(), 2u);
+  EXPECT_EQ(log.size(), 1u);
+}
+
 TEST(RunLog, RefusesAMessageOnAChannelNotAdded) {
   RunLog log;
   EXPECT_THROW(log.add(Topic::scene, 0.0, nlohmann::json::object()), std::logic_error);
