@@ -98,5 +98,5 @@ function liveRun(clients) {
   const none = await liveRun(0);
   const three = await liveRun(3);
   console.log(JSON.stringify({ scenario, extra, no_client: none, three_clients: three }, null, 1));
-  fs.rmSync(out, { recursive: true, force: true });
+  console.error(`run folders and tap CSVs: ${out}`);
 })();

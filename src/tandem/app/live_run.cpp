@@ -31,7 +31,8 @@ LiveRunResult run_live(const Scenario& s, RunOptions o, const LiveRunOptions& l)
   LiveServer server(so);
   // The safety run's channels (its run.mcap's), advertised now so that clients subscribe before
   // the first message instead of missing it.
-  for (const Topic t : {Topic::scene, Topic::tf, Topic::capsules, Topic::safety_plot, Topic::events})
+  for (const Topic t :
+       {Topic::scene, Topic::tf, Topic::capsules, Topic::safety_plot, Topic::events})
     server.add_channel(log_channel(t));
   std::cout << listening_line(server, l.json, "the live run of " + s.name) << std::endl;
   if (l.wait_clients > 0) {

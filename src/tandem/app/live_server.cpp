@@ -7,11 +7,11 @@
 #include <unordered_map>
 #include <utility>  // before Asio: Boost 1.74's awaitable.hpp uses std::exchange without it
 
+#include <fmt/format.h>
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "tandem/app/frame_queue.hpp"
@@ -215,9 +215,8 @@ struct LiveServer::Impl {
       if (req.method() != http::verb::get && req.method() != http::verb::head)
         return reply_text(http::status::method_not_allowed, "only GET and HEAD\n", keep,
                           req.version());
-      const std::optional<std::filesystem::path> file =
-          resolve_static_path(std::string_view(req.target().data(), req.target().size()),
-                              impl.options.roots);
+      const std::optional<std::filesystem::path> file = resolve_static_path(
+          std::string_view(req.target().data(), req.target().size()), impl.options.roots);
       beast::error_code ec;
       http::file_body::value_type body;
       if (file) body.open(file->c_str(), beast::file_mode::scan, ec);
@@ -230,8 +229,8 @@ struct LiveServer::Impl {
       }
       const std::uint64_t size = body.size();
       if (req.method() == http::verb::head) {  // the headers a GET would get, no body
-        auto res = std::make_shared<http::response<http::empty_body>>(http::status::ok,
-                                                                      req.version());
+        auto res =
+            std::make_shared<http::response<http::empty_body>>(http::status::ok, req.version());
         set_file_headers(*res, *file, size, keep);
         return send(res);
       }
@@ -255,14 +254,15 @@ struct LiveServer::Impl {
 
     template <class Response>
     void send(std::shared_ptr<Response> res) {
-      http::async_write(stream, *res, [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
-        if (ec || !res->keep_alive()) {
-          beast::error_code ignored;
-          self->stream.socket().shutdown(tcp::socket::shutdown_send, ignored);
-          return;
-        }
-        self->read();
-      });
+      http::async_write(stream, *res,
+                        [self = shared_from_this(), res](beast::error_code ec, std::size_t) {
+                          if (ec || !res->keep_alive()) {
+                            beast::error_code ignored;
+                            self->stream.socket().shutdown(tcp::socket::shutdown_send, ignored);
+                            return;
+                          }
+                          self->read();
+                        });
     }
 
     void reply_text(http::status status, const std::string& text, bool keep, unsigned version) {
@@ -278,10 +278,10 @@ struct LiveServer::Impl {
     void upgrade(http::request<http::string_body> req) {
       const auto proto = req[http::field::sec_websocket_protocol];
       if (!asks_for_subprotocol(std::string_view(proto.data(), proto.size())))
-        return reply_text(http::status::bad_request,
-                          std::string("WebSocket clients must ask for subprotocol ") +
-                              kSubprotocol + "\n",
-                          false, req.version());
+        return reply_text(
+            http::status::bad_request,
+            std::string("WebSocket clients must ask for subprotocol ") + kSubprotocol + "\n", false,
+            req.version());
       beast::error_code ec;
       const tcp::endpoint peer = stream.socket().remote_endpoint(ec);
       const std::string addr =
@@ -443,7 +443,8 @@ struct LiveServer::Impl {
         else {
           ++counters.malformed;
           return status_locked(
-              c, 1, "tandem.replay: action pause|resume|step|seek (seek with time >= 0 s); ignored");
+              c, 1,
+              "tandem.replay: action pause|resume|step|seek (seek with time >= 0 s); ignored");
         }
         handler = replay_handler;
       } else {
@@ -470,7 +471,8 @@ struct LiveServer::Impl {
   }
 };
 
-LiveServer::LiveServer(LiveServerOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {
+LiveServer::LiveServer(LiveServerOptions options)
+    : impl_(std::make_unique<Impl>(std::move(options))) {
   Impl& m = *impl_;
   beast::error_code ec;
   const net::ip::address address = net::ip::make_address(m.options.bind, ec);
@@ -523,8 +525,7 @@ void LiveServer::write(const runtime::LogMessage& message) {
   const std::uint64_t tap = steady_ns();
   std::lock_guard g(m.mutex);
   ++m.counters.messages_written;
-  if (m.options.keep_tap_times)
-    m.taps.push_back({message.channel, message.log_time_ns, wall_ns()});
+  if (m.options.keep_tap_times) m.taps.push_back({message.channel, message.log_time_ns, wall_ns()});
   std::shared_ptr<const std::string> payload;  // one copy for every subscriber
   for (const auto& c : m.clients) {
     const auto it = c->by_channel.find(message.channel);

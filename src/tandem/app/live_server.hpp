@@ -54,12 +54,12 @@ struct LiveClientStats {
 
 struct LiveServerCounters {
   std::uint64_t clients_accepted = 0;
-  std::uint64_t malformed = 0;        ///< client text frames that are not a valid message
-  std::uint64_t unknown_ops = 0;      ///< valid JSON with an op this server does not handle
-  std::uint64_t unknown_channels = 0; ///< subscribe to a channel id never advertised
+  std::uint64_t malformed = 0;              ///< client text frames that are not a valid message
+  std::uint64_t unknown_ops = 0;            ///< valid JSON with an op this server does not handle
+  std::uint64_t unknown_channels = 0;       ///< subscribe to a channel id never advertised
   std::uint64_t unknown_subscriptions = 0;  ///< unsubscribe of an id the client never used
-  std::uint64_t binary_ignored = 0;   ///< client binary frames (no clientPublish capability)
-  std::uint64_t oversized_closed = 0; ///< clients closed for a frame over max_client_message
+  std::uint64_t binary_ignored = 0;         ///< client binary frames (no clientPublish capability)
+  std::uint64_t oversized_closed = 0;       ///< clients closed for a frame over max_client_message
   std::uint64_t http_requests = 0, http_not_found = 0;
   std::uint64_t frames_sent = 0, frames_dropped = 0;  ///< over all clients
   std::uint64_t messages_written = 0;                 ///< write() calls

@@ -45,9 +45,9 @@ void Replayer::run() {
       reanchor_locked();
       continue;
     }
-    const bool may_write = paused_ ? stepping_ && pos_ < n &&
-                                         log_.messages[pos_].log_time_ns < step_until_ns_
-                                   : pos_ < n;
+    const bool may_write =
+        paused_ ? stepping_ && pos_ < n && log_.messages[pos_].log_time_ns < step_until_ns_
+                : pos_ < n;
     if (!may_write) {
       stepping_ = false;
       cv_.wait(lock);  // a control or stop() wakes it

@@ -22,8 +22,8 @@ struct ReplayLog {
 };
 
 struct ReplayOptions {
-  double speed = 1.0;  ///< x cell time; 0: no pacing at all (as fast as the sink takes them)
-  bool loop = false;   ///< start over at the end
+  double speed = 1.0;    ///< x cell time; 0: no pacing at all (as fast as the sink takes them)
+  bool loop = false;     ///< start over at the end
   double step_s = 0.02;  ///< what one step sends while paused, s of cell time
 };
 
@@ -39,7 +39,7 @@ class Replayer {
   void control(const ReplayControl& c);
 
   std::uint64_t written() const;  ///< messages written so far
-  bool at_end() const;           ///< the last message written (and not looping)
+  bool at_end() const;            ///< the last message written (and not looping)
 
  private:
   void reanchor_locked();

@@ -291,19 +291,21 @@ class SafetyTruth : public runtime::Stage {
 /// sink while the run records them: a RecorderTap thread on the scene recorder (committed after
 /// the trace, so its row i means the trace's row i is there too); the loop is untouched. Only
 /// the closest-approach event, known at the end, is not streamed. Stops and sends the rows left
-/// when destroyed: after SafetyTruth::finish() committed the last ones.
+/// when destroyed: after SafetyTruth::finish() committed the last ones. It has a Kinematics of
+/// its own: a Kinematics keeps scratch space (KDL arrays), so sharing the run's from this
+/// thread would race with the loop and change the run.
 class LiveSafetyTap {
  public:
   LiveSafetyTap(runtime::LogSink& sink, const runtime::Recorder& trace,
-                const runtime::Recorder& scene, const model::Kinematics& kin,
-                const std::vector<safety::RobotCapsuleSpec>& tool, const model::HumanModel& human,
-                const std::vector<Vec3>& nominal, double d_s)
+                const runtime::Recorder& scene, const model::RobotDescription& robot,
+                const Pose& X_flange_tcp, const std::vector<safety::RobotCapsuleSpec>& tool,
+                const model::HumanModel& human, const std::vector<Vec3>& nominal, double d_s)
       : trace_(trace),
-        kin_(kin),
+        kin_(robot, X_flange_tcp),
         human_(human),
         d_s_(d_s),
         people_(1),
-        frames_(log_, &kin, tool, d_s),
+        frames_(log_, &kin_, tool, d_s),
         tap_(scene, [this](const runtime::Recorder& r, std::size_t i) { row(r, i); }) {
     log_.forward_to(&sink, /*keep=*/false);
     log_.add_channel(log_channel(Topic::safety_plot));
@@ -348,7 +350,7 @@ class LiveSafetyTap {
   }
 
   const runtime::Recorder& trace_;
-  const model::Kinematics& kin_;
+  const model::Kinematics kin_;
   const model::HumanModel& human_;
   double d_s_;
   std::size_t t_ = 0, clearance_ = 0, mujoco_ = 0, rate_ = 0, mode_ = 0;
@@ -592,8 +594,8 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       const bool live = o.live != nullptr && k == 0 && name == log_method;
       std::optional<LiveSafetyTap> tap;
       if (live)
-        tap.emplace(*o.live, truth.trace(), truth.scene(), kin, tool, human, nominal,
-                    sc.filter.barriers.barrier.safety_distance);
+        tap.emplace(*o.live, truth.trace(), truth.scene(), robot, X_flange_tcp, tool, human,
+                    nominal, sc.filter.barriers.barrier.safety_distance);
       const runtime::SimRunStats run_stats = run_with_progress(
           rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
           std::lround(s.duration / cell.physics_dt()), {}, 200, live ? o.live_pace : 0.0,

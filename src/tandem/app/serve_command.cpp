@@ -12,7 +12,6 @@
 #include "tandem/core/config.hpp"
 #include "tandem/runtime/mcap_reader.hpp"
 
-
 namespace tandem::app {
 
 namespace fs = std::filesystem;
@@ -29,7 +28,8 @@ void check_run_folder(const fs::path& folder, const std::string& option) {
   const char* allowed = "a run folder (runs/<scenario>-<time>/ with run.mcap and summary.json)";
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
-    throw ConfigError("command line", option, folder.string(), std::string("an existing folder: ") + allowed);
+    throw ConfigError("command line", option, folder.string(),
+                      std::string("an existing folder: ") + allowed);
   for (const char* f : {"run.mcap", "summary.json"})
     if (!fs::is_regular_file(folder / f, ec))
       throw ConfigError("command line", option, folder.string(),
@@ -86,10 +86,10 @@ int run_serve(const ServeOptions& o) {
   install_stop_signals();
   LiveServer server(so);
   std::cout << listening_line(server, o.json,
-                  o.replay.empty() ? std::string("the page")
-                                   : fmt::format("{} ({} messages, {:.2f} s, at {}x)",
-                                                 o.replay.string(), log.messages.size(),
-                                                 log.duration_s(), o.speed))
+                              o.replay.empty() ? std::string("the page")
+                                               : fmt::format("{} ({} messages, {:.2f} s, at {}x)",
+                                                             o.replay.string(), log.messages.size(),
+                                                             log.duration_s(), o.speed))
             << std::endl;
 
   ReplayOptions ro;
@@ -144,8 +144,9 @@ void add_serve_command(CLI::App& cli) {
   c.cmd->add_option("--port", c.o.port, "TCP port; 0: any free port (printed first)")
       ->capture_default_str()
       ->check(CLI::Range(0, 65535));
-  c.cmd->add_option("--bind", c.o.bind,
-                    "address to listen on (127.0.0.1: this machine only; 0.0.0.0 exposes it)")
+  c.cmd
+      ->add_option("--bind", c.o.bind,
+                   "address to listen on (127.0.0.1: this machine only; 0.0.0.0 exposes it)")
       ->capture_default_str();
   c.cmd->add_flag("--json", c.o.json,
                   "first line {\"port\":N,\"url\":...}, last line the counters (JSON)");

@@ -1,10 +1,10 @@
 #pragma once
 /// What the live server's HTTP side may serve: a request target mapped to a file under the web
 /// root (`/`, `/index.html`, `/js/x.js`), under the served run folder (`/run/<file>`) or under a
-/// vendored npm package (`/vendor/three/<path>`), or nothing (the server answers 404). Refused: a target not starting with `/`, `..` or `.`
-/// segments (also percent-encoded, `%2e%2e`, `%2f`, `%5c`), a backslash, a NUL, a malformed
-/// escape, any symlink on the way from the root to the file, a file whose canonical path leaves
-/// the root, and anything that is not a regular file.
+/// vendored npm package (`/vendor/three/<path>`), or nothing (the server answers 404). Refused: a
+/// target not starting with `/`, `..` or `.` segments (also percent-encoded, `%2e%2e`, `%2f`,
+/// `%5c`), a backslash, a NUL, a malformed escape, any symlink on the way from the root to the
+/// file, a file whose canonical path leaves the root, and anything that is not a regular file.
 
 #include <filesystem>
 #include <optional>

@@ -89,7 +89,8 @@ class RawClient {
       if (first) f.opcode = h[0] & 0x0f;
       const std::size_t at = f.payload.size();
       f.payload.resize(at + n);
-      if (n > 0 && !read_exact(reinterpret_cast<unsigned char*>(f.payload.data() + at), n)) return {};
+      if (n > 0 && !read_exact(reinterpret_cast<unsigned char*>(f.payload.data() + at), n))
+        return {};
       if (h[0] & 0x80) return f;  // FIN
     }
   }
@@ -204,7 +205,8 @@ TEST(LiveServer, AStalledClientDropsFramesWithinItsBoundAndTheOthersGetEverythin
   });
   for (std::uint64_t i = 1; i <= kMessages; ++i) {
     server.write({1, i, payload});
-    if (i % 100 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));  // a 1 kHz-ish feed
+    if (i % 100 == 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));  // a 1 kHz-ish feed
   }
   read_thread.join();
   EXPECT_EQ(last_seen, kMessages);  // the reader saw the last message
@@ -231,7 +233,8 @@ TEST(LiveServer, IgnoresAndCountsBadMessagesAndClosesOnlyAnOversizedClient) {
   good.send_text(R"({"op":"frobnicate"})");
   good.send_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":99}]})");
   good.send_text(R"({"op":"unsubscribe","subscriptionIds":[5]})");
-  for (int i = 0; i < 4; ++i) EXPECT_EQ(nlohmann::json::parse(good.read_frame().payload)["op"], "status");
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(nlohmann::json::parse(good.read_frame().payload)["op"], "status");
   const LiveServerCounters n = server.counters();
   EXPECT_EQ(n.malformed, 1u);
   EXPECT_EQ(n.unknown_ops, 1u);

@@ -66,17 +66,18 @@ TEST_F(StaticFiles, RefusesUnknownVendorsAndTraversalOutOfOne) {
 TEST_F(StaticFiles, RefusesTraversalPlainAndEncoded) {
   for (const char* t :
        {"/../outside/secret.txt", "/js/../../outside/secret.txt", "/%2e%2e/outside/secret.txt",
-        "/%2E%2E/outside/secret.txt", "/.%2e/outside/secret.txt", "/js%2f..%2f..%2foutside/secret.txt",
-        "/..%5coutside%5csecret.txt", "/run/../outside/secret.txt", "/run/%2e%2e/outside/secret.txt",
-        "/./index.html", "//index.html", "/js//app.js"})
+        "/%2E%2E/outside/secret.txt", "/.%2e/outside/secret.txt",
+        "/js%2f..%2f..%2foutside/secret.txt", "/..%5coutside%5csecret.txt",
+        "/run/../outside/secret.txt", "/run/%2e%2e/outside/secret.txt", "/./index.html",
+        "//index.html", "/js//app.js"})
     EXPECT_FALSE(get(t)) << t;
 }
 
 TEST_F(StaticFiles, RefusesAbsoluteAndMalformedTargets) {
   const std::string abs = (base_ / "outside" / "secret.txt").string();
-  for (const std::string& t :
-       std::vector<std::string>{abs.substr(1), "http://127.0.0.1/index.html", "*", "", "/index.html%", "/index.html%2",
-        "/index%zz.html", "/index.html%00", "/%252e%252e/outside/secret.txt"})
+  for (const std::string& t : std::vector<std::string>{
+           abs.substr(1), "http://127.0.0.1/index.html", "*", "", "/index.html%", "/index.html%2",
+           "/index%zz.html", "/index.html%00", "/%252e%252e/outside/secret.txt"})
     EXPECT_FALSE(get(t)) << t;
   // `/` + an absolute path begins with an empty segment (`//tmp/...`).
   EXPECT_FALSE(get("/" + abs));

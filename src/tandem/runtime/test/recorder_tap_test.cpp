@@ -14,10 +14,13 @@ TEST(RecorderTap, HandsOverEveryCommittedRowOnceInOrderWhileTheLoopRecords) {
   constexpr std::size_t kRows = 20'000;
   Recorder rec({"t", "x"}, kRows);
   std::vector<double> seen;  // only the tap thread touches it until stop()
-  RecorderTap tap(rec, [&](const Recorder& r, std::size_t i) {
-    seen.push_back(r.at(i, 0));
-    EXPECT_EQ(r.at(i, 1), 2.0 * r.at(i, 0));  // a row is complete when the tap reads it
-  }, 0.0005);
+  RecorderTap tap(
+      rec,
+      [&](const Recorder& r, std::size_t i) {
+        seen.push_back(r.at(i, 0));
+        EXPECT_EQ(r.at(i, 1), 2.0 * r.at(i, 0));  // a row is complete when the tap reads it
+      },
+      0.0005);
   tap.start();
   std::thread loop([&] {
     for (std::size_t i = 0; i < kRows; ++i) {
@@ -49,7 +52,9 @@ TEST(RecorderTap, WithoutTheLastCommitTheOpenRowIsLeftOut) {
 
 TEST(RecorderTap, RefusesANonPositiveInterval) {
   Recorder rec({"t"}, 1);
-  EXPECT_THROW(RecorderTap(rec, [](const Recorder&, std::size_t) {}, 0.0), ConfigError);
+  EXPECT_THROW(RecorderTap(
+                   rec, [](const Recorder&, std::size_t) {}, 0.0),
+               ConfigError);
 }
 
 }  // namespace
