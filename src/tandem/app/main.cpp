@@ -11,12 +11,14 @@
 #include "tandem/app/dds_run.hpp"
 #include "tandem/app/driver_choice.hpp"
 #include "tandem/app/excitation_runner.hpp"
+#include "tandem/app/live_run.hpp"
 #include "tandem/app/oscillation_study.hpp"
 #include "tandem/app/prediction_commands.hpp"
 #include "tandem/app/rt_check_command.hpp"
 #include "tandem/app/rsi_commands.hpp"
 #include "tandem/app/scenario_runner.hpp"
 #include "tandem/app/schedule_command.hpp"
+#include "tandem/app/serve_command.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/app/threshold_tuning.hpp"
 #include "tandem/interaction/tool_identification.hpp"
@@ -41,6 +43,9 @@ struct CommonRunFlags {
   app::DdsRunOptions dds;      // `run` only
   std::optional<std::string> configs;  // `run` only, prediction_loop scenarios
   std::optional<int> people;
+  bool live = false;  // `run --live` and its options
+  app::LiveRunOptions live_options;
+  std::string tap_times;
 };
 
 void add_run_flags(CLI::App* cmd, CommonRunFlags& f) {
@@ -71,7 +76,18 @@ int run_one(const std::filesystem::path& file, const CommonRunFlags& f) {
     o.stages_after.push_back(&dds->tap());
     dds->wait_for_readers();
   }
-  const app::RunResult r = app::run_scenario(s, o);
+  std::string live_stats;
+  app::RunResult r;
+  if (f.live) {
+    app::LiveRunOptions l = f.live_options;
+    l.json = f.json;
+    l.tap_times_csv = f.tap_times;
+    app::LiveRunResult lr = app::run_live(s, o, l);
+    r = std::move(lr.run);
+    live_stats = std::move(lr.stats_json);
+  } else {
+    r = app::run_scenario(s, o);
+  }
   if (dds) dds->stop();
   if (f.json) {
     nlohmann::json j = r.to_json();
@@ -82,6 +98,7 @@ int run_one(const std::filesystem::path& file, const CommonRunFlags& f) {
               << std::endl;
     if (dds) std::cout << "  dds: " << dds->summary().dump() << std::endl;
   }
+  if (!live_stats.empty()) std::cout << live_stats << std::endl;
   return r.passed() ? kOk : kChecksFailed;
 }
 
@@ -259,6 +276,24 @@ int main(int argc, char** argv) {
                   "cbf (CBF only), cbf+prediction, prediction (pause policy, no barriers)");
   run->add_option("--people", run_flags.people,
                   "prediction_loop scenarios: the number of people (seeds cell.seed ...)");
+  run->add_flag("--live", run_flags.live,
+                "stream the run live (Foxglove WebSocket + our page, docs/live-view.md), paced to\n"
+                "real time; first line: where it listens, last line: the server's counters (JSON)");
+  run->add_option("--port", run_flags.live_options.port, "--live: TCP port (0: any free port)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 65535));
+  run->add_option("--bind", run_flags.live_options.bind,
+                  "--live: address to listen on (127.0.0.1: this machine only)")
+      ->capture_default_str();
+  run->add_option("--live-wait", run_flags.live_options.wait_clients,
+                  "--live: wait for this many subscribed clients (at most 60 s) before the run")
+      ->check(CLI::Range(0, 1000));
+  run->add_option("--live-pace", run_flags.live_options.pace, "--live: x real time")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 1000.0));
+  run->add_option("--live-tap-times", run_flags.tap_times,
+                  "--live: write channel, log time and wall time (ns) of every streamed message to\n"
+                  "this CSV (latency measurements, scripts/live-latency.cjs)");
 
   std::string id_log;
   bool id_json = false;
@@ -310,6 +345,7 @@ int main(int argc, char** argv) {
 
   app::add_prediction_commands(cli);
   app::add_rt_check_command(cli);
+  app::add_serve_command(cli);
   app::add_rsi_commands(cli);
   app::add_dds_commands(cli);
   app::add_dds_perf_command(cli);
@@ -359,6 +395,7 @@ int main(int argc, char** argv) {
     if (*schedule) return app::run_schedule_command(sched_opts);
     if (const auto rc = app::run_prediction_command()) return *rc;
     if (const auto rc = app::run_rt_check_command()) return *rc;
+    if (const auto rc = app::run_serve_command()) return *rc;
     if (const auto rc = app::run_rsi_command()) return *rc;
     if (const auto rc = app::run_dds_command()) return *rc;
     if (const auto rc = app::run_dds_perf_command()) return *rc;

@@ -21,6 +21,14 @@ void RunLog::add_channel(const runtime::LogChannel& channel) {
   for (const auto& c : channels_)
     if (c.id == channel.id) return;
   channels_.push_back(channel);
+  if (forward_) forward_->add_channel(channel);
+}
+
+void RunLog::forward_to(runtime::LogSink* sink, bool keep) {
+  forward_ = sink;
+  keep_ = keep;
+  if (forward_)
+    for (const auto& c : channels_) forward_->add_channel(c);
 }
 
 bool RunLog::has_channel(Topic topic) const {
@@ -31,7 +39,9 @@ bool RunLog::has_channel(Topic topic) const {
 void RunLog::add(Topic topic, double t_s, const nlohmann::json& message) {
   if (!has_channel(topic))
     throw std::logic_error(fmt::format("RunLog: a message on channel {} before the channel", static_cast<int>(topic)));
-  messages_.push_back({static_cast<std::uint16_t>(topic), log_time_ns(t_s), message.dump()});
+  runtime::LogMessage m{static_cast<std::uint16_t>(topic), log_time_ns(t_s), message.dump()};
+  if (forward_) forward_->write(m);
+  if (keep_) messages_.push_back(std::move(m));
 }
 
 void RunLog::add_events(const runtime::EventLog& events) {

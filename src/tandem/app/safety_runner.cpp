@@ -6,9 +6,13 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include <fmt/format.h>
 
+#include "tandem/app/log_channels.hpp"
 #include "tandem/app/pick_place_source.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/run_folder.hpp"
@@ -26,7 +30,9 @@
 #include "tandem/model/capsule_distance.hpp"
 #include "tandem/model/human_body.hpp"
 #include "tandem/runtime/latest.hpp"
+#include "tandem/runtime/log_channel.hpp"
 #include "tandem/runtime/recorder.hpp"
+#include "tandem/runtime/recorder_tap.hpp"
 #include "tandem/runtime/sim_rig.hpp"
 #include "tandem/sim/cell.hpp"
 #include "tandem/sim/mujoco_clearance.hpp"
@@ -202,6 +208,9 @@ class SafetyTruth : public runtime::Stage {
           scene_->set(col++, valid ? 1.0 : 0.0);
         }
       }
+      // Visible to a live tap now, not only at the next row (atomic stores; nothing else changes).
+      trace_->commit();
+      scene_->commit();
     }
   }
 
@@ -220,6 +229,9 @@ class SafetyTruth : public runtime::Stage {
   }
   /// The 50 Hz trace (moved out; call after finish()).
   std::unique_ptr<runtime::Recorder> take_trace() { return std::move(trace_); }
+  /// The trace and the scene while they record (the live tap reads their committed rows).
+  const runtime::Recorder& trace() const { return *trace_; }
+  const runtime::Recorder& scene() const { return *scene_; }
   /// The 50 Hz scene rows (t, q_1..q_n, then x, y, z, valid of each skeleton joint), for run.mcap.
   std::unique_ptr<runtime::Recorder> take_scene() { return std::move(scene_); }
   static std::vector<std::string> scene_columns(int dof) {
@@ -272,6 +284,82 @@ class SafetyTruth : public runtime::Stage {
   double dev_sq_ = 0.0, err_sq_ = 0.0, hand_error_ = NAN;
   long err_n_ = 0;
   Vec3 last_tip_{Vec3::Zero()};
+};
+
+/// `--live`: the run's rows as the messages run.mcap gets for them (write_safety_log's
+/// /plot/safety, the mode-change /events, SceneLog's /scene, /tf and /capsules), to the live
+/// sink while the run records them: a RecorderTap thread on the scene recorder (committed after
+/// the trace, so its row i means the trace's row i is there too); the loop is untouched. Only
+/// the closest-approach event, known at the end, is not streamed. Stops and sends the rows left
+/// when destroyed: after SafetyTruth::finish() committed the last ones. It has a Kinematics of
+/// its own: a Kinematics keeps scratch space (KDL arrays), so sharing the run's from this
+/// thread would race with the loop and change the run.
+class LiveSafetyTap {
+ public:
+  LiveSafetyTap(runtime::LogSink& sink, const runtime::Recorder& trace,
+                const runtime::Recorder& scene, const model::RobotDescription& robot,
+                const Pose& X_flange_tcp, const std::vector<safety::RobotCapsuleSpec>& tool,
+                const model::HumanModel& human, const std::vector<Vec3>& nominal, double d_s)
+      : trace_(trace),
+        kin_(robot, X_flange_tcp),
+        human_(human),
+        d_s_(d_s),
+        people_(1),
+        frames_(log_, &kin_, tool, d_s),
+        tap_(scene, [this](const runtime::Recorder& r, std::size_t i) { row(r, i); }) {
+    log_.forward_to(&sink, /*keep=*/false);
+    log_.add_channel(log_channel(Topic::safety_plot));
+    log_.add_channel(log_channel(Topic::events));
+    frames_.set_nominal_path(nominal);
+    t_ = trace.channel("t"), clearance_ = trace.channel("clearance_m");
+    mujoco_ = trace.channel("clearance_mujoco_m"), rate_ = trace.channel("rate");
+    mode_ = trace.channel("mode");
+    tap_.start();
+  }
+  ~LiveSafetyTap() { tap_.stop(); }
+  LiveSafetyTap(const LiveSafetyTap&) = delete;
+  LiveSafetyTap& operator=(const LiveSafetyTap&) = delete;
+
+ private:
+  void row(const runtime::Recorder& scene, std::size_t i) {
+    const runtime::Recorder& tr = trace_;
+    const double time = tr.at(i, t_), m = tr.at(i, mode_);
+    log_.add(Topic::safety_plot, time,
+             {{"t", csv_number(time)},
+              {"clearance_m", csv_number(tr.at(i, clearance_))},
+              {"clearance_mujoco_m", csv_number(tr.at(i, mujoco_))},
+              {"d_s_m", csv_number(d_s_)},
+              {"rate", csv_number(tr.at(i, rate_))},
+              {"mode", csv_number(m)}});
+    if (m != previous_mode_ && std::isfinite(m))
+      log_.add(Topic::events, time,
+               event_message(time, "mode",
+                             std::string(safety::to_string(
+                                 static_cast<safety::SafetyMode>(std::lround(m))))));
+    previous_mode_ = m;
+    std::size_t c = 0;
+    const double t_scene = scene.at(i, c++);
+    JointVec q(kin_.dof());
+    for (int j = 0; j < kin_.dof(); ++j) q[j] = scene.at(i, c++);
+    for (std::size_t j = 0; j < frame_.position.size(); ++j, c += 4) {
+      frame_.position[j] = {scene.at(i, c), scene.at(i, c + 1), scene.at(i, c + 2)};
+      frame_.valid[j] = scene.at(i, c + 3) > 0.5;
+    }
+    model::build_human_body(human_, frame_, nullptr, people_[0]);
+    frames_.add(t_scene, q, Vec3::Zero(), people_);
+  }
+
+  const runtime::Recorder& trace_;
+  const model::Kinematics kin_;
+  const model::HumanModel& human_;
+  double d_s_;
+  std::size_t t_ = 0, clearance_ = 0, mujoco_ = 0, rate_ = 0, mode_ = 0;
+  double previous_mode_ = NAN;
+  model::SkeletonFrame frame_;
+  std::vector<model::HumanBody> people_;
+  RunLog log_;
+  SceneLog frames_;
+  runtime::RecorderTap tap_;
 };
 
 struct MethodSummary {
@@ -502,9 +590,19 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
           .add(governor)
           .add(truth)
           .add(o.stages_after);
-      run_with_progress(rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress,
-                        s.duration, std::lround(s.duration / cell.physics_dt()));
+      // --live: this run (the one run.mcap holds) streams while it runs, paced to real time.
+      const bool live = o.live != nullptr && k == 0 && name == log_method;
+      std::optional<LiveSafetyTap> tap;
+      if (live)
+        tap.emplace(*o.live, truth.trace(), truth.scene(), robot, X_flange_tcp, tool, human,
+                    nominal, sc.filter.barriers.barrier.safety_distance);
+      const runtime::SimRunStats run_stats = run_with_progress(
+          rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
+          std::lround(s.duration / cell.physics_dt()), {}, 200, live ? o.live_pace : 0.0,
+          live ? o.live_lateness : nullptr);
+      if (live && o.live_overruns) *o.live_overruns = run_stats.overruns;
       stats.push_back(truth.finish());
+      tap.reset();
       if (k == 0) traces.push_back(truth.take_trace());
       if (k == 0 && name == log_method) log_scene = truth.take_scene();
     }
