@@ -160,15 +160,19 @@ export class Plot {
     this.dirty = true;
   }
 
-  /// Redraws when something changed; called a few times a second, not per message.
+  /// Redraws when something changed; called a few times a second, not per message. Without
+  /// the mouse over a plot its legend shows the values at the replay time.
   refresh() {
+    const changed = this.dirty || this.timeMoved;
     if (this.dirty) {
       this.u.setData(this.#data());
-      this.dirty = false;
-      this.timeMoved = false;
     } else if (this.timeMoved) {
       this.u.redraw(false, false);
-      this.timeMoved = false;
+    }
+    this.dirty = this.timeMoved = false;
+    if (changed && !(this.u.cursor.left >= 0) && isFinite(this.time)) {
+      const i = this.store.nearest(this.time);
+      if (i >= 0) this.u.setLegend({ idx: i }, false);
     }
   }
 }
