@@ -33,6 +33,7 @@ window.__tandem = {
   get frames() { return state.frames; },
   get robotCapsules() { return view.stats.robotCapsules; },
   get personCapsules() { return view.stats.personCapsules; },
+  get pixelRatio() { return view.stats.pixelRatio; },
   get lastTime() { return state.lastTime; },
   get messages() { return Object.assign({}, state.messages); },
   get mode() { return state.mode; },
@@ -179,7 +180,7 @@ let lastPanels = 0, fpsFrames = 0, fpsSince = performance.now();
 function refreshPanels(now) {
   const t = state.lastTime;
   for (const list of plots.values()) for (const p of list) { p.setTime(t); p.refresh(); }
-  if (!$('gantt-panel').hidden) { gantt.setTime(t); gantt.draw(); }
+  if (!$('gantt-panel').hidden) gantt.setTime(t);
   events.setTime(t);
   if (isFinite(t)) {
     const dur = state.duration > 0 ? ` / ${state.duration.toFixed(1)}` : '';

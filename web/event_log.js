@@ -39,16 +39,29 @@ export class EventLog {
     this.list.insertBefore(li, this.list.children[i] || null);
     this.times.splice(i, 0, t);
     ++this.count;
+    if (this.past !== undefined) {  // keep setTime's count of past rows
+      const future = t > this.time + 1e-9;
+      li.classList.toggle('future', future);
+      if (!future) ++this.past;
+    }
     if (this.times.length > MAX_ROWS) {
       this.list.firstChild.remove();
       this.times.shift();
+      if (this.past > 0) --this.past;
     }
     if (atEnd) this.container.scrollTop = this.container.scrollHeight;
   }
 
-  /// Marks the events at or before t as past (the replay time).
+  /// Marks the events after t (the replay time) as still to come; touches only the rows whose
+  /// state changes.
   setTime(t) {
+    let n = 0;  // rows at or before t
+    while (n < this.times.length && this.times[n] <= t + 1e-9) ++n;
     const lis = this.list.children;
-    for (let i = 0; i < lis.length; ++i) lis[i].classList.toggle('future', this.times[i] > t + 1e-9);
+    const past = this.past ?? 0;
+    if (this.past === undefined) for (let i = 0; i < lis.length; ++i) lis[i].classList.toggle('future', i >= n);
+    else for (let i = Math.min(n, past); i < Math.max(n, past) && i < lis.length; ++i) lis[i].classList.toggle('future', i >= n);
+    this.past = n;
+    this.time = t;
   }
 }

@@ -28,7 +28,10 @@ export class Gantt {
   }
 
   setTime(t) {
-    this.time = t;
+    if (t !== this.time) {
+      this.time = t;
+      this.draw();
+    }
   }
 
   draw() {
@@ -37,10 +40,12 @@ export class Gantt {
     const w = Math.max(200, this.container.clientWidth);
     const h = TOP + ROW * Math.max(1, workers.length) + AXIS_H;
     const dpr = window.devicePixelRatio || 1;
-    this.canvas.width = Math.round(w * dpr);
-    this.canvas.height = Math.round(h * dpr);
-    this.canvas.style.width = w + 'px';
-    this.canvas.style.height = h + 'px';
+    if (this.canvas.width !== Math.round(w * dpr) || this.canvas.height !== Math.round(h * dpr)) {
+      this.canvas.width = Math.round(w * dpr);  // (re)allocates: only when the size changes
+      this.canvas.height = Math.round(h * dpr);
+      this.canvas.style.width = w + 'px';
+      this.canvas.style.height = h + 'px';
+    }
     const ctx = this.canvas.getContext('2d');
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.clearRect(0, 0, w, h);

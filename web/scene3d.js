@@ -70,7 +70,12 @@
     const opts = Object.assign({ labels: true }, options || {});
     const software = softwareGl();
     const renderer = new THREE.WebGLRenderer({ antialias: !software });
-    renderer.setPixelRatio(software ? 1 : Math.min(root.devicePixelRatio || 1, 2));
+    // Dynamic resolution: while frames come back to back (a replay at 50 Hz) slower than
+    // 36/s, the drawing buffer shrinks (down to half the CSS size); it grows back when there is
+    // time. What a software renderer costs goes with the pixels.
+    const fullRatio = software ? 1 : Math.min(root.devicePixelRatio || 1, 2);
+    let ratio = fullRatio, interval = 0, lastDraw = 0, drewLastTick = false, lastAdapt = 0;
+    renderer.setPixelRatio(ratio);
     renderer.outputColorSpace = THREE.SRGBColorSpace;
     container.appendChild(renderer.domElement);
 
@@ -96,23 +101,19 @@
     scene.add(rim);
 
     // Floor: a 4 m x 4 m grid (10 cm cells) in the world xy plane, and the world axes (x red,
-    // y green, z blue, 0.3 m).
+    // y green, z blue, 0.3 m). No floor plane: a software renderer pays for every pixel filled.
     const grid = new THREE.GridHelper(4, 40, 0x3d4654, 0x232a33);
     grid.rotation.x = Math.PI / 2;
     scene.add(grid);
-    const floor = new THREE.Mesh(new THREE.PlaneGeometry(4, 4),
-      new THREE.MeshBasicMaterial({ color: 0x151a21 }));
-    floor.position.z = -0.002;
-    scene.add(floor);
     scene.add(new THREE.AxesHelper(0.3));
 
     // Capsules are instances (a few draw calls for all of them, which is what a software
     // renderer pays for): per body, one instanced open cylinder and one instanced sphere (two
     // per capsule), unit geometries scaled by the instance matrix.
-    const sphereGeo = new THREE.SphereGeometry(1, 18, 12);
+    const sphereGeo = new THREE.SphereGeometry(1, 16, 10);
     // Turned so its end rings meet the spheres' equators vertex on vertex (no seam): a sphere's
     // vertex at longitude u sits where the cylinder's sits at u - 90 degrees.
-    const cylinderGeo = new THREE.CylinderGeometry(1, 1, 1, 18, 1, true).rotateY(-Math.PI / 2);
+    const cylinderGeo = new THREE.CylinderGeometry(1, 1, 1, 16, 1, true).rotateY(-Math.PI / 2);
     const yAxis = new THREE.Vector3(0, 1, 0);
     const va = new THREE.Vector3(), vb = new THREE.Vector3(), dir = new THREE.Vector3();
     const mid = new THREE.Vector3(), scale = new THREE.Vector3(), quat = new THREE.Quaternion();
@@ -223,7 +224,7 @@
     }
     const labelPos = new THREE.Vector3();
 
-    const stats = { robotCapsules: 0, personCapsules: 0, clearance: NaN, time: NaN };
+    const stats = { robotCapsules: 0, personCapsules: 0, clearance: NaN, time: NaN, pixelRatio: 1 };
     let framed = false;
 
     // Puts the camera so the first frame's capsules fill the view.
@@ -303,6 +304,7 @@
       const w = container.clientWidth, h = container.clientHeight;
       if (w === 0 || h === 0) return;
       renderer.setSize(w, h, false);
+      stats.pixelRatio = ratio;
       renderer.domElement.style.width = '100%';
       renderer.domElement.style.height = '100%';
       camera.aspect = w / h;
@@ -311,10 +313,36 @@
     }
 
     /// Draws the view if anything changed (a frame, the camera, the size); true if it drew.
+    function adapt(now) {
+      if (drewLastTick) interval = interval ? 0.9 * interval + 0.1 * (now - lastDraw) : now - lastDraw;
+      lastDraw = now;
+      if (!drewLastTick || now - lastAdapt < 500) return;
+      let next = ratio;
+      if (interval > 1e3 / 36) next = Math.max(0.5 * fullRatio, ratio * 0.85);
+      else if (interval < 1e3 / 52) next = Math.min(fullRatio, ratio * 1.1);
+      if (Math.abs(next - ratio) > 1e-3) {
+        ratio = next;
+        lastAdapt = now;
+        renderer.setPixelRatio(ratio);
+        resize();
+      }
+    }
+
     function render() {
       controls.update();  // damping: emits 'change' while the camera still moves
-      if (!needsRender) return false;
+      if (!needsRender) {
+        drewLastTick = false;
+        // Idle (paused, or between frames of a slow stream): draw once more at full resolution.
+        if (ratio < fullRatio && performance.now() - lastDraw > 400) {
+          ratio = fullRatio;
+          renderer.setPixelRatio(ratio);
+          resize();
+        }
+        return false;
+      }
       needsRender = false;
+      adapt(performance.now());
+      drewLastTick = true;
       renderer.render(scene, camera);
       if (label) {
         if (closest.visible) {

@@ -19,8 +19,10 @@ const SOURCE = process.env.TANDEM_SOURCE_DIR;
 const OUT = process.env.TANDEM_NODE_OUT || path.join(os.tmpdir(), 'tandem-node-out');
 const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
   '--disable-component-update', '--disable-sync', '--no-first-run'];
-const RUN_S = 8;          // s of the safety run (the person stands at the table from 5 s on)
+const RUN_S = 12;         // s of the safety run (the person stands at the table from 5 s on,
+                          // reaches across the robot's path at about 10.6 s)
 const FPS_WINDOW_MS = 2000;
+const WARM_UP_MS = 3000;
 
 /// A short safety run: safety-pick-place with one person and the CBF only. Returns its folder.
 function makeSafetyRun(dir) {
@@ -94,7 +96,9 @@ test('page on tandem serve --replay: capsules, frame rate, clearance, replay con
     assert.ok(caps[0] > 0, `robot capsules: ${caps[0]}`);
     assert.equal(caps[1], 12, 'person capsules');
 
-    // Frames rendered over a 2 s window (the replay loops, so data keeps coming).
+    // Frames rendered over a 2 s window (the replay loops, so data keeps coming), after the
+    // first seconds (shader compilation, JIT, the view settling its resolution).
+    await page.waitForTimeout(WARM_UP_MS);
     const a = await page.evaluate(() => [window.__tandem.frames, performance.now()]);
     await page.waitForTimeout(FPS_WINDOW_MS);
     const b = await page.evaluate(() => [window.__tandem.frames, performance.now()]);
@@ -104,7 +108,7 @@ test('page on tandem serve --replay: capsules, frame rate, clearance, replay con
 
     // The plotted clearance at a chosen time against the run's CSV.
     const rows = readCsv(path.join(folder, 'trace-cbf.csv'));
-    const chosen = 0.5 * RUN_S + 0.013;  // between samples: the nearest one is compared
+    const chosen = 6.013;  // between samples: the nearest one is compared
     await page.waitForFunction((t) => window.__tandem.sampleTimeAt(t) !== null &&
                                Math.abs(window.__tandem.sampleTimeAt(t) - t) < 0.02, chosen,
                                { timeout: 20000 });
@@ -133,9 +137,14 @@ test('page on tandem serve --replay: capsules, frame rate, clearance, replay con
       s.dispatchEvent(new Event('change'));
     }, 2.0);
     await page.waitForFunction(() => Math.abs(window.__tandem.lastTime - 2.0) < 0.021, null, { timeout: 5000 });
-    await page.click('#btn-pause');  // resume for the screenshot's moving scene
-    await page.waitForTimeout(300);
-
+    // The screenshot: paused at the reach (the view draws once more at full resolution).
+    await page.evaluate((t) => {
+      const s = document.getElementById('seek');
+      s.value = String(t);
+      s.dispatchEvent(new Event('change'));
+    }, 10.6);
+    await page.waitForFunction(() => Math.abs(window.__tandem.lastTime - 10.6) < 0.021, null, { timeout: 5000 });
+    await page.waitForTimeout(800);
     await page.screenshot({ path: path.join(OUT, 'page.png') });
     assert.deepEqual(errors, [], 'console errors');
   } finally {
