@@ -44,6 +44,9 @@ tandem_module(runtime
 tandem_module(app
   DEPS tandem_runtime tandem_sim tandem_interaction tandem_scheduling tandem_prediction tandem_safety nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog)
 
+# The live server serves the npm packages the page imports (/vendor/three, /vendor/uplot).
+target_compile_definitions(tandem_app PRIVATE TANDEM_NPM_DIR="${PROJECT_BINARY_DIR}/npm/node_modules")
+
 add_executable(tandem app/main.cpp)
 target_compile_options(tandem PRIVATE ${TANDEM_WARNINGS})
 target_link_libraries(tandem PRIVATE tandem_app)

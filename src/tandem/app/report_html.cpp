@@ -145,6 +145,7 @@ std::string render_report_html(const std::string& title, const std::vector<Metri
                      "<figure><img src=\"{}\" alt=\"{}\"><figcaption>{}</figcaption></figure>\n",
                      escaped(encode_relative_url(image)), name, name);
     }
+    out += s.html;
     out += "</section>\n";
   }
   out += "</body>\n</html>\n";

@@ -1,7 +1,8 @@
 #pragma once
 
 /// @file
-/// A single self-contained HTML run report (inline CSS, no JS, no external resources).
+/// A single self-contained HTML run report (inline CSS, no external resources; scripts only in
+/// a section's trusted markup, e.g. the offline 3-D replay of app/offline_replay.hpp).
 
 #include <filesystem>
 #include <string>
@@ -17,6 +18,8 @@ struct ReportSection {
   std::string text;
   /// Image files relative to the report, e.g. "force.svg", shown in order as <img src=...>.
   std::vector<std::string> image_files;
+  /// Markup placed as is after the images: written by tandem itself, never from input.
+  std::string html = {};  // a default, so {heading, text, images} initialisers stay complete
 };
 
 /// One row of the metrics table.
@@ -27,7 +30,7 @@ struct Metric {
 };
 
 /// A self-contained report.html: title, a metrics table (name, value, unit), sections with
-/// images (<img src=...>), plain CSS inline, no JS, no external resources.
+/// images (<img src=...>) and their trusted markup, plain CSS inline, no external resources.
 ///
 /// All text is HTML-escaped. Image paths are percent-encoded except for '/' and unreserved
 /// characters, so a name like "a b.svg" works and no path can become a URL with a scheme
