@@ -45,10 +45,8 @@ tandem_module(app
   DEPS tandem_runtime tandem_sim tandem_interaction tandem_scheduling tandem_prediction tandem_safety nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog
        Threads::Threads)
 
-# The live server serves the npm packages the page imports (/vendor/three, /vendor/uplot).
-target_compile_definitions(tandem_app PRIVATE TANDEM_NPM_DIR="${PROJECT_BINARY_DIR}/npm/node_modules")
-
-# The live server serves the npm packages the page imports (/vendor/three, /vendor/uplot).
+# The live server serves the npm packages the page imports (/vendor/three, /vendor/uplot); the
+# runners copy three.js from there into report.html's offline replay.
 target_compile_definitions(tandem_app PRIVATE TANDEM_NPM_DIR="${PROJECT_BINARY_DIR}/npm/node_modules")
 
 add_executable(tandem app/main.cpp)

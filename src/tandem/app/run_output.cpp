@@ -1,14 +1,8 @@
 #include "tandem/app/run_output.hpp"
 
-#include <cstdlib>
-
 #include "tandem/app/offline_replay.hpp"
 #include "tandem/app/run_folder.hpp"
-#include "tandem/model/data_paths.hpp"
-
-#ifndef TANDEM_NPM_DIR
-#define TANDEM_NPM_DIR ""
-#endif
+#include "tandem/app/static_files.hpp"
 
 namespace tandem::app {
 
@@ -32,16 +26,18 @@ ReportSection replay_section(const std::filesystem::path& folder) {
   if (!std::filesystem::exists(mcap)) return {};
   const std::vector<std::string> frames = capsules_messages(mcap);
   if (frames.empty()) return {};
-  const char* env = std::getenv("TANDEM_NPM_DIR");
-  const std::filesystem::path npm = env && *env ? std::filesystem::path(env) : TANDEM_NPM_DIR;
-  const OfflineReplaySources sources{model::data_dir() / "web", npm / "three"};
+  // The files the live server serves: the page (web/) and the npm package three.
+  const StaticRoots roots = default_static_roots();
+  OfflineReplaySources sources{roots.web, {}};
+  for (const auto& [name, dir] : roots.vendor)
+    if (name == "three") sources.three = dir;
   const std::string heading = "3-D replay (run.mcap's /capsules, 50 Hz)";
-  if (npm.empty() || !std::filesystem::exists(sources.three / "build/three.module.js") ||
+  if (sources.three.empty() || !std::filesystem::exists(sources.three / "build/three.module.js") ||
       !std::filesystem::exists(sources.web / "scene3d.js"))
     return {heading,
-            "Not written: three.js or the page's scripts were not found (npm packages at '" +
-                npm.string() + "', page at '" + sources.web.string() +
-                "'; scripts/install-deps.sh installs them).",
+            "Not written: three.js or the page's scripts were not found (three at '" +
+                sources.three.string() + "', page at '" + sources.web.string() +
+                "'; scripts/install-deps.sh installs the npm packages).",
             {}};
   ReportSection s{heading,
                   "The robot's link capsules (orange) and the person's body capsules, each "
