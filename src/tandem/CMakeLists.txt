@@ -135,3 +135,8 @@ foreach(test_file ${TANDEM_NODE_TESTS})
   set_tests_properties(node.${test_stem} PROPERTIES LABELS node TIMEOUT 300
     ENVIRONMENT "NODE_PATH=${PROJECT_BINARY_DIR}/npm/node_modules;TANDEM_BINARY=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_NODE_OUT=${PROJECT_BINARY_DIR}/node-out")
 endforeach()
+# The page test measures a frame rate: Chromium's renderer and its software GL (SwiftShader)
+# and the server need both cores, so ctest runs it beside nothing else.
+if(TEST node.page)
+  set_tests_properties(node.page PROPERTIES PROCESSORS 2)
+endif()
