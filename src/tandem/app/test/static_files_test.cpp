@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -73,8 +75,8 @@ TEST_F(StaticFiles, RefusesTraversalPlainAndEncoded) {
 
 TEST_F(StaticFiles, RefusesAbsoluteAndMalformedTargets) {
   const std::string abs = (base_ / "outside" / "secret.txt").string();
-  for (const std::string& t :
-       {abs.substr(1), "http://127.0.0.1/index.html", "*", "", "/index.html%", "/index.html%2",
+  for (const std::string& t : std::vector<std::string>{
+           abs.substr(1), "http://127.0.0.1/index.html", "*", "", "/index.html%", "/index.html%2",
         "/index%zz.html", "/index.html%00", "/%252e%252e/outside/secret.txt"})
     EXPECT_FALSE(get(t)) << t;
   // `/` + an absolute path begins with an empty segment (`//tmp/...`).
@@ -92,7 +94,7 @@ TEST_F(StaticFiles, RefusesDirectoriesMissingFilesAndTheRunPrefixAlone) {
   EXPECT_FALSE(get("/missing.html"));
   EXPECT_FALSE(get("/run"));
   EXPECT_FALSE(get("/run/"));  // index.html is not in the run folder
-  StaticRoots no_run{roots_.web, {}};
+  StaticRoots no_run{roots_.web, {}, {}};
   EXPECT_FALSE(resolve_static_path("/run/run.mcap", no_run));
 }
 
