@@ -180,6 +180,19 @@ TEST(ReportHtml, ImagesAreRelativeAndEncoded) {
   EXPECT_EQ(count(html, "<img "), 4U);
 }
 
+TEST(ReportHtml, SectionMarkupComesAfterItsImagesUnescaped) {
+  ReportSection s{"3-D replay", "a <b> text", {"scene.svg"}};
+  s.html = "<div id=\"tandem-replay\"></div>\n<script src=\"replay/x.js\"></script>\n";
+  const std::string html = render_report_html("t", {}, {s});
+  const auto text = html.find("<p>a &lt;b&gt; text</p>"), img = html.find("<img src=\"scene.svg\"");
+  const auto markup = html.find(s.html);
+  ASSERT_NE(markup, std::string::npos) << html;
+  EXPECT_LT(text, img);
+  EXPECT_LT(img, markup);
+  EXPECT_LT(markup, html.find("</section>"));
+  EXPECT_EQ(check_html(html), "");
+}
+
 TEST(ReportHtml, WriteRoundTripsAndNamesPathOnFailure) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / ("report_html_test_" + std::to_string(::getpid()));
