@@ -93,14 +93,15 @@ function onScene(msg) {
 
 function onMessage(topic, t, msg) {
   state.messages[topic] = (state.messages[topic] || 0) + 1;
-  const time = typeof msg.t === 'number' ? msg.t : t;
+  const time = typeof msg.t === 'number' ? msg.t : t;  // (a raw /scene text has no .t)
   if (topic === '/capsules') {
     state.frame = msg;
     state.dirtyFrame = true;
     state.lastTime = time;
     if (typeof msg.d_s === 'number') state.ds = msg.d_s;
   } else if (topic === '/scene') {
-    onScene(msg);
+    // The whole scene at 50 Hz, the tip paths in it once a second: parse only those.
+    if (msg.includes('"path/')) onScene(JSON.parse(msg));
   } else if (topic === '/schedule') {
     $('gantt-panel').hidden = false;
     gantt.set(msg);
@@ -143,7 +144,7 @@ const client = new FoxgloveClient(wsUrl, TOPICS, {
     }
   },
   onMessage,
-});
+}, ['/scene']);
 
 function seek(t) {
   if (state.mode !== 'replay' || !isFinite(t)) return;

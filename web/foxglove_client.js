@@ -8,10 +8,12 @@ export const SUBPROTOCOL = 'foxglove.websocket.v1';
 
 export class FoxgloveClient {
   /// handlers: onOpen(), onServerInfo(info), onAdvertise(channels), onMessage(topic, t_s, msg),
-  /// onTime(t_s), onStatus(status), onClose(event). topics: the topics to subscribe to.
-  constructor(url, topics, handlers) {
+  /// onTime(t_s), onStatus(status), onClose(event). topics: the topics to subscribe to; those in
+  /// rawTopics reach onMessage as their JSON text, for the page to parse only what it needs.
+  constructor(url, topics, handlers, rawTopics = []) {
     this.handlers = handlers;
     this.topics = new Set(topics);
+    this.rawTopics = new Set(rawTopics);
     this.channels = new Map();       // channel id -> channel
     this.subscriptions = new Map();  // subscription id -> channel
     this.nextSubscription = 1;
@@ -66,7 +68,7 @@ export class FoxgloveClient {
       if (!ch) return;  // unsubscribed meanwhile
       const t = Number(view.getBigUint64(5, true)) * 1e-9;
       const text = this.decoder.decode(new Uint8Array(buffer, 13));
-      this.handlers.onMessage?.(ch.topic, t, JSON.parse(text));
+      this.handlers.onMessage?.(ch.topic, t, this.rawTopics.has(ch.topic) ? text : JSON.parse(text));
     } else if (opcode === 2) {
       this.handlers.onTime?.(Number(view.getBigUint64(1, true)) * 1e-9);
     }

@@ -93,7 +93,8 @@ export class Plot {
       legend: { live: true },
       scales: {
         x: { time: false, range: (u, lo, hi) => (self.duration > 0 ? [0, self.duration] : [lo, hi]) },
-        y: spec.yRange ? { range: spec.yRange } : {},
+        y: spec.yRange ? { range: spec.yRange }
+           : spec.yMax ? { range: (u, lo, hi) => [Math.min(0, lo), Math.min(hi, spec.yMax)] } : {},
         y2: {},
       },
       axes: [
@@ -180,7 +181,8 @@ export class Plot {
 /// The plots the page knows, by channel (docs/live-view.md). Units: SI (m, J, ...).
 export const PLOT_SPECS = {
   '/plot/safety': [
-    { title: 'Robot–person clearance vs D_s', yLabel: 'distance [m]', height: 170, series: [
+    { title: 'Robot–person clearance vs D_s (axis up to 1 m)', yLabel: 'distance [m]', height: 170,
+      yMax: 1.0, series: [
       { field: 'clearance_m', label: 'clearance', color: '#58a6ff', width: 2, digits: 4 },
       { field: 'clearance_mujoco_m', label: 'MuJoCo', color: '#a5d6ff', width: 1, dash: [4, 3], digits: 4 },
       { field: 'd_s_m', label: 'D_s', color: '#f85149', width: 1.5, dash: [6, 4] },

@@ -100,8 +100,9 @@
     rim.position.set(-3, 2, 2);
     scene.add(rim);
 
-    // Floor: a 4 m x 4 m grid (10 cm cells) in the world xy plane, and the world axes (x red,
-    // y green, z blue, 0.3 m). No floor plane: a software renderer pays for every pixel filled.
+    // Floor: a 4 m x 4 m grid (10 cm cells) parallel to the world xy plane, at the people's feet
+    // once they are seen, and the world axes (x red, y green, z blue, 0.3 m). No floor plane: a
+    // software renderer pays for every pixel filled.
     const grid = new THREE.GridHelper(4, 40, 0x3d4654, 0x232a33);
     grid.rotation.x = Math.PI / 2;
     scene.add(grid);
@@ -225,7 +226,7 @@
     const labelPos = new THREE.Vector3();
 
     const stats = { robotCapsules: 0, personCapsules: 0, clearance: NaN, time: NaN, pixelRatio: 1 };
-    let framed = false;
+    let framed = false, floored = false;
 
     // Puts the camera so the first frame's capsules fill the view.
     function frameView(points) {
@@ -235,7 +236,8 @@
       const c = box.getCenter(new THREE.Vector3());
       const size = box.getSize(new THREE.Vector3()).length();
       controls.target.copy(c);
-      const offset = new THREE.Vector3(1.0, -1.15, 0.62).normalize().multiplyScalar(size * 1.25 + 0.9);
+      // From the front right, far enough to see the robot's reach and a person beside it.
+      const offset = new THREE.Vector3(1.0, -1.15, 0.62).normalize().multiplyScalar(Math.max(2.6, 2.5 * size));
       camera.position.copy(c).add(offset);
       controls.update();
     }
@@ -283,10 +285,17 @@
       stats.robotCapsules = robot.length;
       stats.personCapsules = n;
       stats.time = frame.t;
-      if (!framed && robot.length + n > 0) {
+      if (!floored && n > 0) {
+        // The floor under the people's feet (the world frame is the robot's base, which may
+        // stand on a table).
+        let z = 0;
+        people.forEach((p) => p.forEach((c) => { z = Math.min(z, c.a[2] - c.radius, c.b[2] - c.radius); }));
+        grid.position.z = z;
+        floored = true;
+      }
+      if (!framed && robot.length > 0) {  // on the robot: a person may start metres away
         const pts = [];
         robot.forEach((c) => pts.push(c.a, c.b));
-        people.forEach((p) => p.forEach((c) => pts.push(c.a, c.b)));
         frameView(pts);
         framed = true;
       }

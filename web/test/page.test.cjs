@@ -60,11 +60,21 @@ function readCsv(file) {
   return rows.map((r) => Object.fromEntries(r.split(',').map((v, i) => [names[i], Number(v)])));
 }
 
-async function launch() {
+/// Chromium with an empty profile of its own; close() also removes the profile.
+async function launch(viewport) {
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'tandem-chromium-'));
-  const browser = await chromium.launch({ executablePath: '/usr/bin/chromium',
-    args: [...CHROMIUM_ARGS, `--user-data-dir=${profile}`] });
-  return { browser, profile };
+  try {
+    const context = await chromium.launchPersistentContext(profile, {
+      executablePath: '/usr/bin/chromium', args: CHROMIUM_ARGS, viewport });
+    const page = context.pages()[0] || (await context.newPage());
+    return { page, close: async () => {
+      await context.close();
+      fs.rmSync(profile, { recursive: true, force: true });
+    } };
+  } catch (e) {
+    fs.rmSync(profile, { recursive: true, force: true });
+    throw e;
+  }
 }
 
 function watchConsole(page) {
@@ -85,9 +95,10 @@ test.after(() => fs.rmSync(dir, { recursive: true, force: true }));
 
 test('page on tandem serve --replay: capsules, frame rate, clearance, replay control', async () => {
   const { url, child } = await serve(folder);
-  const { browser, profile } = await launch();
+  let browser = null;
   try {
-    const page = await browser.newPage({ viewport: { width: 1440, height: 900 } });
+    browser = await launch({ width: 1440, height: 900 });
+    const page = browser.page;
     const errors = watchConsole(page);
     await page.goto(url);
     await page.waitForFunction(() => window.__tandem && window.__tandem.robotCapsules > 0 &&
@@ -148,18 +159,17 @@ test('page on tandem serve --replay: capsules, frame rate, clearance, replay con
     await page.screenshot({ path: path.join(OUT, 'page.png') });
     assert.deepEqual(errors, [], 'console errors');
   } finally {
-    await browser.close();
     child.kill('SIGTERM');
-    fs.rmSync(profile, { recursive: true, force: true });
+    if (browser) await browser.close();
   }
 });
 
 test('report.html: the offline 3-D replay from file://', async () => {
   const report = path.join(folder, 'report.html');
   assert.match(fs.readFileSync(report, 'utf8'), /replay\/report_replay\.js/);
-  const { browser, profile } = await launch();
+  const browser = await launch({ width: 1100, height: 900 });
   try {
-    const page = await browser.newPage({ viewport: { width: 1100, height: 900 } });
+    const page = browser.page;
     const errors = watchConsole(page);
     await page.goto('file://' + report);
     await page.waitForFunction(() => window.__tandemReplay && window.__tandemReplay.frames > 1,
@@ -174,6 +184,5 @@ test('report.html: the offline 3-D replay from file://', async () => {
     assert.deepEqual(errors, [], 'console errors');
   } finally {
     await browser.close();
-    fs.rmSync(profile, { recursive: true, force: true });
   }
 });

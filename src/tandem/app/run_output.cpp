@@ -40,7 +40,7 @@ ReportSection replay_section(const std::filesystem::path& folder) {
                 "'; scripts/install-deps.sh installs the npm packages).",
             {}};
   ReportSection s{heading,
-                  "The robot's link capsules (orange) and the person's body capsules, each "
+                  "The robot's link capsules (steel grey) and the person's body capsules, each "
                   "coloured by its clearance to the robot (red below D_s, amber below 2 D_s, "
                   "green above), with the closest segment. Drag to orbit, right-drag to pan, "
                   "wheel to zoom. Files: replay/ (three.js, the page's 3-D view, the frames).",
