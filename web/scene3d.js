@@ -237,7 +237,7 @@
       const size = box.getSize(new THREE.Vector3()).length();
       controls.target.copy(c);
       // From the front right, far enough to see the robot's reach and a person beside it.
-      const offset = new THREE.Vector3(1.0, -1.15, 0.62).normalize().multiplyScalar(Math.max(2.6, 2.5 * size));
+      const offset = new THREE.Vector3(1.0, -1.15, 0.62).normalize().multiplyScalar(Math.max(3.2, 3 * size));
       camera.position.copy(c).add(offset);
       controls.update();
     }

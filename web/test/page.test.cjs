@@ -115,7 +115,6 @@ test('page on tandem serve --replay: capsules, frame rate, clearance, replay con
     const b = await page.evaluate(() => [window.__tandem.frames, performance.now()]);
     const fps = (1e3 * (b[0] - a[0])) / (b[1] - a[1]);
     console.log(`page: ${fps.toFixed(1)} frames/s over ${(b[1] - a[1]).toFixed(0)} ms`);
-    assert.ok(fps >= 30, `frame rate ${fps.toFixed(1)}/s < 30/s`);
 
     // The plotted clearance at a chosen time against the run's CSV.
     const rows = readCsv(path.join(folder, 'trace-cbf.csv'));
@@ -158,6 +157,7 @@ test('page on tandem serve --replay: capsules, frame rate, clearance, replay con
     await page.waitForTimeout(800);
     await page.screenshot({ path: path.join(OUT, 'page.png') });
     assert.deepEqual(errors, [], 'console errors');
+    assert.ok(fps >= 30, `frame rate ${fps.toFixed(1)}/s < 30/s`);  // after the screenshot
   } finally {
     child.kill('SIGTERM');
     if (browser) await browser.close();
