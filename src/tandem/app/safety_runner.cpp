@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "tandem/app/log_channels.hpp"
 #include "tandem/app/pick_place_source.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/run_folder.hpp"
@@ -207,6 +208,9 @@ class SafetyTruth : public runtime::Stage {
           scene_->set(col++, valid ? 1.0 : 0.0);
         }
       }
+      // Visible to a live tap now, not only at the next row (atomic stores; nothing else changes).
+      trace_->commit();
+      scene_->commit();
     }
   }
 
@@ -225,8 +229,9 @@ class SafetyTruth : public runtime::Stage {
   }
   /// The 50 Hz trace (moved out; call after finish()).
   std::unique_ptr<runtime::Recorder> take_trace() { return std::move(trace_); }
-  /// The trace while it records (the live tap reads its committed rows).
+  /// The trace and the scene while they record (the live tap reads their committed rows).
   const runtime::Recorder& trace() const { return *trace_; }
+  const runtime::Recorder& scene() const { return *scene_; }
   /// The 50 Hz scene rows (t, q_1..q_n, then x, y, z, valid of each skeleton joint), for run.mcap.
   std::unique_ptr<runtime::Recorder> take_scene() { return std::move(scene_); }
   static std::vector<std::string> scene_columns(int dof) {
@@ -281,21 +286,29 @@ class SafetyTruth : public runtime::Stage {
   Vec3 last_tip_{Vec3::Zero()};
 };
 
-/// `--live`: the trace's rows as /plot/safety messages to the live sink while the run records
-/// them (a RecorderTap thread; the loop is untouched). Stops and sends the rows left when
-/// destroyed: after the trace's last row is committed (SafetyTruth::finish), so it goes too.
+/// `--live`: the run's rows as the messages run.mcap gets for them (write_safety_log's
+/// /plot/safety, the mode-change /events, SceneLog's /scene, /tf and /capsules), to the live
+/// sink while the run records them: a RecorderTap thread on the scene recorder (committed after
+/// the trace, so its row i means the trace's row i is there too); the loop is untouched. Only
+/// the closest-approach event, known at the end, is not streamed. Stops and sends the rows left
+/// when destroyed: after SafetyTruth::finish() committed the last ones.
 class LiveSafetyTap {
  public:
-  LiveSafetyTap(runtime::LogSink& sink, const runtime::Recorder& trace, double d_s)
-      : sink_(sink), d_s_(d_s), tap_(trace, [this](const runtime::Recorder& r, std::size_t i) {
-          row(r, i);
-        }) {
-    runtime::LogChannel c;
-    c.id = kSafetyPlotChannel;
-    c.topic = "/plot/safety";
-    c.schema_name = "tandem.SafetyPlot";
-    c.schema = R"({"type":"object","properties":{"t":{"type":"number"},"clearance_m":{"type":["number","null"]},"clearance_mujoco_m":{"type":["number","null"]},"d_s_m":{"type":"number"},"rate":{"type":["number","null"]},"mode":{"type":["number","null"]}}})";
-    sink_.add_channel(c);
+  LiveSafetyTap(runtime::LogSink& sink, const runtime::Recorder& trace,
+                const runtime::Recorder& scene, const model::Kinematics& kin,
+                const std::vector<safety::RobotCapsuleSpec>& tool, const model::HumanModel& human,
+                const std::vector<Vec3>& nominal, double d_s)
+      : trace_(trace),
+        kin_(kin),
+        human_(human),
+        d_s_(d_s),
+        people_(1),
+        frames_(log_, &kin, tool, d_s),
+        tap_(scene, [this](const runtime::Recorder& r, std::size_t i) { row(r, i); }) {
+    log_.forward_to(&sink, /*keep=*/false);
+    log_.add_channel(log_channel(Topic::safety_plot));
+    log_.add_channel(log_channel(Topic::events));
+    frames_.set_nominal_path(nominal);
     t_ = trace.channel("t"), clearance_ = trace.channel("clearance_m");
     mujoco_ = trace.channel("clearance_mujoco_m"), rate_ = trace.channel("rate");
     mode_ = trace.channel("mode");
@@ -306,22 +319,44 @@ class LiveSafetyTap {
   LiveSafetyTap& operator=(const LiveSafetyTap&) = delete;
 
  private:
-  static constexpr std::uint16_t kSafetyPlotChannel = 4;  // docs/live-view.md's /plot/safety
-  void row(const runtime::Recorder& r, std::size_t i) {
-    const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
-    const double t = r.at(i, t_);
-    const nlohmann::json m{{"t", t},
-                           {"clearance_m", num(r.at(i, clearance_))},
-                           {"clearance_mujoco_m", num(r.at(i, mujoco_))},
-                           {"d_s_m", d_s_},
-                           {"rate", num(r.at(i, rate_))},
-                           {"mode", num(r.at(i, mode_))}};
-    sink_.write({kSafetyPlotChannel, static_cast<std::uint64_t>(std::llround(std::max(0.0, t) * 1e9)),
-                 m.dump()});
+  void row(const runtime::Recorder& scene, std::size_t i) {
+    const runtime::Recorder& tr = trace_;
+    const double time = tr.at(i, t_), m = tr.at(i, mode_);
+    log_.add(Topic::safety_plot, time,
+             {{"t", csv_number(time)},
+              {"clearance_m", csv_number(tr.at(i, clearance_))},
+              {"clearance_mujoco_m", csv_number(tr.at(i, mujoco_))},
+              {"d_s_m", csv_number(d_s_)},
+              {"rate", csv_number(tr.at(i, rate_))},
+              {"mode", csv_number(m)}});
+    if (m != previous_mode_ && std::isfinite(m))
+      log_.add(Topic::events, time,
+               event_message(time, "mode",
+                             std::string(safety::to_string(
+                                 static_cast<safety::SafetyMode>(std::lround(m))))));
+    previous_mode_ = m;
+    std::size_t c = 0;
+    const double t_scene = scene.at(i, c++);
+    JointVec q(kin_.dof());
+    for (int j = 0; j < kin_.dof(); ++j) q[j] = scene.at(i, c++);
+    for (std::size_t j = 0; j < frame_.position.size(); ++j, c += 4) {
+      frame_.position[j] = {scene.at(i, c), scene.at(i, c + 1), scene.at(i, c + 2)};
+      frame_.valid[j] = scene.at(i, c + 3) > 0.5;
+    }
+    model::build_human_body(human_, frame_, nullptr, people_[0]);
+    frames_.add(t_scene, q, Vec3::Zero(), people_);
   }
-  runtime::LogSink& sink_;
+
+  const runtime::Recorder& trace_;
+  const model::Kinematics& kin_;
+  const model::HumanModel& human_;
   double d_s_;
   std::size_t t_ = 0, clearance_ = 0, mujoco_ = 0, rate_ = 0, mode_ = 0;
+  double previous_mode_ = NAN;
+  model::SkeletonFrame frame_;
+  std::vector<model::HumanBody> people_;
+  RunLog log_;
+  SceneLog frames_;
   runtime::RecorderTap tap_;
 };
 
@@ -518,11 +553,9 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
 
   std::vector<RunStats> stats;
   std::vector<std::unique_ptr<runtime::Recorder>> traces;  // person 0 of each method
-  // run.mcap holds one run, and `run --live` streams it: the CBF's (else the first method's)
-  // with the first person.
+  // run.mcap holds one run: the CBF's (else the first method's) with the first person.
   const std::string log_method =
       std::find(sc.methods.begin(), sc.methods.end(), "cbf") != sc.methods.end() ? "cbf" : sc.methods.front();
-  const std::string& live_method = log_method;
   std::unique_ptr<runtime::Recorder> log_scene;
   for (const auto& name : sc.methods) {
     const SafetyMethod method = parse_safety_method(name);
@@ -556,9 +589,11 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
           .add(truth)
           .add(o.stages_after);
       // --live: this run (the one run.mcap holds) streams while it runs, paced to real time.
-      const bool live = o.live != nullptr && k == 0 && name == live_method;
+      const bool live = o.live != nullptr && k == 0 && name == log_method;
       std::optional<LiveSafetyTap> tap;
-      if (live) tap.emplace(*o.live, truth.trace(), sc.filter.barriers.barrier.safety_distance);
+      if (live)
+        tap.emplace(*o.live, truth.trace(), truth.scene(), kin, tool, human, nominal,
+                    sc.filter.barriers.barrier.safety_distance);
       const runtime::SimRunStats run_stats = run_with_progress(
           rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
           std::lround(s.duration / cell.physics_dt()), {}, 200, live ? o.live_pace : 0.0,
