@@ -47,7 +47,8 @@ tandem_module(app
   DEPS tandem_runtime tandem_sim tandem_interaction tandem_scheduling tandem_prediction tandem_safety nlohmann_json::nlohmann_json CLI11::CLI11 spdlog::spdlog
        Threads::Threads)
 
-# The live server serves the npm packages the page imports (/vendor/three, /vendor/uplot).
+# The live server serves the npm packages the page imports (/vendor/three, /vendor/uplot); the
+# runners copy three.js from there into report.html's offline replay.
 target_compile_definitions(tandem_app PRIVATE TANDEM_NPM_DIR="${PROJECT_BINARY_DIR}/npm/node_modules")
 
 add_executable(tandem app/main.cpp)
@@ -154,3 +155,8 @@ foreach(test_file ${TANDEM_NODE_TESTS})
   set_tests_properties(node.${test_stem} PROPERTIES LABELS node TIMEOUT 300
     ENVIRONMENT "NODE_PATH=${PROJECT_BINARY_DIR}/npm/node_modules;TANDEM_BINARY=$<TARGET_FILE:tandem>;TANDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR};TANDEM_NODE_OUT=${PROJECT_BINARY_DIR}/node-out")
 endforeach()
+# The page test measures a frame rate: Chromium's renderer and its software GL (SwiftShader)
+# and the server need both cores, so ctest runs it beside nothing else.
+if(TEST node.page)
+  set_tests_properties(node.page PROPERTIES PROCESSORS 2)
+endif()
