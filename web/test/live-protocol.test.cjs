@@ -183,7 +183,11 @@ test("a client frame over 1 MB closes that client only", async () => {
   const sub = other.client.subscribe(topic(other, "/plot/safety").id);
   big.ws.send("x".repeat((1 << 20) + 1));
   assert.ok(await until(() => big.closed !== null), "the big one is closed");
-  assert.equal(big.closed.code, 1009); // message too big
+  // 1009 (message too big) when the close frame arrives first; 1006 when the server's socket
+  // closed with the rest of the 1 MB frame unread and the kernel's reset overtook the close frame
+  // (seen once in a clean-clone CI run). Either way it is this client, and the server counted it
+  // as oversized (the counters test below: oversized_closed = 1).
+  assert.ok([1009, 1006].includes(big.closed.code), `close code ${big.closed.code}`);
   const n = other.messages.length;
   assert.ok(await until(() => other.messages.filter((m) => m.sub === sub).length > n + 5), "the other goes on");
   assert.equal(other.closed, null);

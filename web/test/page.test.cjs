@@ -17,8 +17,14 @@ const { chromium } = require('playwright-core');
 const BINARY = process.env.TANDEM_BINARY;
 const SOURCE = process.env.TANDEM_SOURCE_DIR;
 const OUT = process.env.TANDEM_NODE_OUT || path.join(os.tmpdir(), 'tandem-node-out');
+// Headless Chromium draws WebGL in software (SwiftShader) and paces requestAnimationFrame by a
+// 60 Hz vsync: a frame that takes a little over 16.7 ms waits for the next tick, which halves
+// the rate to 30/s (measured 29.6-35.9 frames/s here with vsync, 43.6-43.9 without on the idle
+// machine, 34.6 with one core busy). Without the vsync grid the counter measures what the page
+// itself can draw, which is the question (a browser on a GPU has frames to spare).
 const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
-  '--disable-component-update', '--disable-sync', '--no-first-run'];
+  '--disable-component-update', '--disable-sync', '--no-first-run',
+  '--disable-gpu-vsync', '--disable-frame-rate-limit'];
 const RUN_S = 12;         // s of the safety run (the person stands at the table from 5 s on,
                           // reaches across the robot's path at about 10.6 s)
 const FPS_WINDOW_MS = 2000;
