@@ -36,9 +36,8 @@ SANITIZE_TARGETS ?= all
 # The CI subset (.ci/run): the algorithm, simulation and runtime modules' tests, not app/ (the
 # CLI and whole-scenario runs, the slowest to build and to run under ASan; the golden and full
 # tests need the CLI too). `make test-sanitize` alone runs everything.
-SANITIZE_CI_TARGETS = tandem_core_tests tandem_model_tests tandem_estimation_tests \
-  tandem_motion_tests tandem_interaction_tests tandem_scheduling_tests \
-  tandem_prediction_tests tandem_safety_tests tandem_sim_tests tandem_runtime_tests
+# One target that depends on those test binaries (src/tandem/CMakeLists.txt), so they build in parallel.
+SANITIZE_CI_TARGETS = tandem_sanitize_ci_tests
 # halt_on_error: the first report ends the binary; detect_leaks: leaks are reports too.
 SANITIZE_ENV = ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1 \
                UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1

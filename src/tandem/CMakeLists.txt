@@ -160,3 +160,12 @@ endforeach()
 if(TEST node.page)
   set_tests_properties(node.page PROPERTIES PROCESSORS 2)
 endif()
+
+# The sanitizer stage of CI (Makefile: test-sanitize-ci) builds the algorithm, simulation and
+# runtime modules' tests. One target that depends on them all: `cmake --build --target a b c`
+# builds its targets one after another (CMake's top-level Makefile is .NOTPARALLEL), which left
+# one of the two cores idle for most of the 9 min sanitized build.
+add_custom_target(tandem_sanitize_ci_tests)
+add_dependencies(tandem_sanitize_ci_tests tandem_core_tests tandem_model_tests tandem_estimation_tests
+                 tandem_motion_tests tandem_interaction_tests tandem_scheduling_tests
+                 tandem_prediction_tests tandem_safety_tests tandem_sim_tests tandem_runtime_tests)
