@@ -283,19 +283,24 @@ void McapReader::read_messages(std::uint64_t start_ns, std::uint64_t end_ns,
   auto later = [](const Pending& a, const Pending& b) { return a.time != b.time ? a.time > b.time : a.order > b.order; };
   std::priority_queue<Pending, std::vector<Pending>, decltype(later)> heap(later);
   std::uint64_t order = 0;
-  std::vector<const McapChunkInfo*> todo;
+  // The chunks that overlap [start, end], by their first message's time (a file from another
+  // writer may list them in any order): a message earlier than the next chunk's start is final.
+  std::vector<const McapChunkInfo*> overlapping;
   for (const auto& c : chunks_)
-    if (c.message_end_time >= start_ns && c.message_start_time <= end_ns) todo.push_back(&c);
-  for (std::size_t i = 0; i <= todo.size(); ++i) {
-    const bool last = i == todo.size();
+    if (c.message_end_time >= start_ns && c.message_start_time <= end_ns) overlapping.push_back(&c);
+  std::stable_sort(overlapping.begin(), overlapping.end(), [](const McapChunkInfo* a, const McapChunkInfo* b) {
+    return a->message_start_time < b->message_start_time;
+  });
+  for (std::size_t i = 0; i <= overlapping.size(); ++i) {
+    const bool last = i == overlapping.size();
     if (!last) {
-      for (auto& m : chunk_messages(*todo[i], start_ns, end_ns)) {
+      for (auto& m : chunk_messages(*overlapping[i], start_ns, end_ns)) {
         const std::uint64_t t = m.log_time_ns;
         heap.push({t, order++, std::move(m)});
       }
     }
-    const std::uint64_t next_start = (i + 1 < todo.size()) ? todo[i + 1]->message_start_time : 0;
-    while (!heap.empty() && (last || i + 1 == todo.size() || heap.top().time < next_start)) {
+    const std::uint64_t next_start = (i + 1 < overlapping.size()) ? overlapping[i + 1]->message_start_time : 0;
+    while (!heap.empty() && (last || i + 1 == overlapping.size() || heap.top().time < next_start)) {
       if (!visit(heap.top().message)) return;
       heap.pop();
     }
