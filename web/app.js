@@ -38,6 +38,8 @@ window.__tandem = {
   get messages() { return Object.assign({}, state.messages); },
   get mode() { return state.mode; },
   get paused() { return state.paused; },
+  /// What the Gantt drew last: { workers, bars, estimates } (OE-DTW predicted ends).
+  get gantt() { return Object.assign({}, gantt.stats); },
   /// The plotted clearance (m) of /plot/safety nearest t (s), null before any sample.
   clearanceAt(t) {
     const p = plots.get('/plot/safety');

@@ -12,6 +12,7 @@ export class Gantt {
     this.tasks = [];
     this.time = NaN;
     this.duration = NaN;
+    this.stats = { workers: 0, bars: 0, estimates: 0 };  // what the last draw() drew (test hook)
     this.canvas.addEventListener('click', (e) => {
       if (!onSeek || !this.scale) return;
       const r = this.canvas.getBoundingClientRect();
@@ -54,6 +55,7 @@ export class Gantt {
       ctx.fillStyle = '#8b949e';
       ctx.fillText('no schedule yet', LEFT, TOP + 16);
       this.scale = null;
+      this.stats = { workers: 0, bars: 0, estimates: 0 };
       return;
     }
     let t0 = Infinity, t1 = -Infinity;
@@ -77,6 +79,8 @@ export class Gantt {
       ctx.fillText(String(name), LEFT - 8, y + ROW / 2 + 4);
     });
     ctx.textAlign = 'left';
+    this.stats = { workers: workers.length, bars: this.tasks.length,
+                   estimates: this.tasks.filter((k) => isFinite(k.predicted_end)).length };
     const hues = ['#58a6ff', '#3fb950', '#d2a8ff', '#e3b341', '#56d4dd', '#ffa657'];
     for (const k of this.tasks) {
       const row = workers.indexOf(k.worker);

@@ -231,3 +231,50 @@ test('demo run: run.mcap holds its signals, events and robot scene', async () =>
     await fh.close();
   }
 });
+
+test('scheduling run: /schedule is the plan, then cycle 1 as run with OE-DTW end estimates', async () => {
+  const out = path.join(OUT, 'scheduling');
+  fs.rmSync(out, { recursive: true, force: true });
+  fs.mkdirSync(out, { recursive: true });
+  execFileSync(BIN, ['run', path.join(SRC, 'scenarios/scheduling-counterweight-line.yaml'), '--out', out, '--json'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  const folder = path.join(out, fs.readdirSync(out)[0]);
+  const file = path.join(folder, 'run.mcap');
+  const { fh, reader } = await openCounted(file);
+  try {
+    const byTopic = await readAll(reader);
+    checkSchemas(reader, byTopic);
+    const schedule = byTopic.get('/schedule');
+    const cycles = readCsv(path.join(folder, 'cycles.csv'));
+    const row = cycles.rows.findIndex((r) => r[0] === 'two_layer' && r[1] === '1');
+    const cycleTime = Number(cycles.col('cycle_time_s')[row]);
+    // The last message: every task of the cycle finished, the last end is the cycle time.
+    const last = schedule.at(-1).value;
+    assert.ok(Math.abs(Math.max(...last.tasks.map((k) => k.end)) - cycleTime) < 1e-3, `last end vs cycles.csv ${cycleTime}`);
+    assert.ok(last.tasks.every((k) => k.predicted_end === undefined), 'no estimate once everything is done');
+    // Events: a start and an end per executed task.
+    const events = byTopic.get('/events').map((e) => e.value);
+    const starts = events.filter((e) => e.kind === 'task_start'), finishes = events.filter((e) => e.kind === 'task_end');
+    assert.equal(starts.length, finishes.length);
+    // Estimates: only on a task running at the message's time (started, its end event later),
+    // and they move.
+    let estimated = 0;
+    const ends = new Set();
+    for (const { value } of schedule.slice(1)) {
+      for (const k of value.tasks) {
+        assert.ok(k.start <= value.t + 1e-9, 'a task shown has started');
+        if (k.predicted_end === undefined) continue;
+        assert.ok(Number.isFinite(k.predicted_end));
+        const what = `${k.id} by ${k.worker}`;
+        assert.ok(starts.some((e) => e.text.startsWith(what) && Math.abs(e.t - k.start) < 1e-6), `a task_start event for ${what} at ${k.start}`);
+        const end = finishes.find((e) => e.text.startsWith(what) && e.t >= k.start - 1e-6);
+        assert.ok(end && end.t > value.t - 1e-6, `${what} still running at ${value.t}`);
+        ends.add(`${k.id}:${k.predicted_end.toFixed(3)}`);
+        ++estimated;
+      }
+    }
+    assert.ok(estimated > 20, `${estimated} estimates`);
+    assert.ok(ends.size > 10, 'OE-DTW moves the predicted ends');
+  } finally {
+    await fh.close();
+  }
+});

@@ -2,7 +2,8 @@
 // run made here: it loads with no console error, draws the robot's capsules and the person's 12,
 // renders at >= 30 frames/s, plots the run's CSV clearance to 1e-6, pauses and steps the replay;
 // a screenshot goes to $TANDEM_NODE_OUT/page.png. Then the run's report.html from file://: its
-// offline 3-D replay loads with no console error and draws the same capsules (report.png).
+// offline 3-D replay loads with no console error and draws the same capsules (report.png). Last, a
+// scheduling run's replay: the Gantt of /schedule with OE-DTW's end estimates (gantt.png).
 'use strict';
 
 const test = require('node:test');
@@ -189,6 +190,33 @@ test('report.html: the offline 3-D replay from file://', async () => {
     await page.screenshot({ path: path.join(OUT, 'report.png') });
     assert.deepEqual(errors, [], 'console errors');
   } finally {
+    await browser.close();
+  }
+});
+
+test('page on tandem serve --replay of a scheduling run: the Gantt with OE-DTW end estimates', async () => {
+  const out = path.join(dir, 'scheduling');
+  fs.mkdirSync(out);
+  const run = execFileSync(BINARY, ['run', path.join(SOURCE, 'scenarios/scheduling-counterweight-line.yaml'),
+                                    '--out', out, '--json'], { encoding: 'utf8', timeout: 120000 });
+  const { url, child } = await serve(JSON.parse(run.trim().split('\n').pop()).run_folder);
+  const browser = await launch({ width: 1100, height: 800 });
+  try {
+    const page = browser.page;
+    const errors = watchConsole(page);
+    await page.goto(url);
+    // The plan first (every task, no estimate), then cycle 1 as run with estimates on the
+    // running human task. The replay loops, so both are seen.
+    await page.waitForFunction(() => window.__tandem.gantt.estimates > 0 && window.__tandem.gantt.workers >= 2,
+                               null, { timeout: 30000 });
+    const g = await page.evaluate(() => window.__tandem.gantt);
+    assert.ok(g.bars >= 2, JSON.stringify(g));
+    assert.equal(await page.locator('#gantt-panel').isVisible(), true, 'the Gantt panel is shown');
+    await page.locator('#gantt-panel').scrollIntoViewIfNeeded();
+    await page.screenshot({ path: path.join(OUT, 'gantt.png') });
+    assert.deepEqual(errors, [], 'console errors');
+  } finally {
+    child.kill('SIGTERM');
     await browser.close();
   }
 });

@@ -253,6 +253,7 @@ CycleMetrics LineSimulation::Impl::run(Method method, std::uint64_t seed) {
         const Vec3 hand = paths[u(c.task)].at(path_at(c.task, act / r.active)) +
                           Vec3(noise(noise_rng), noise(noise_rng), noise(noise_rng));
         coord.hand_sample(h, hand, t);
+        out.end_estimates.push_back({t, c.task, h, c.start, c.start + c.nominal, c.predicted_end});
         const double frac = el / (r.end - c.start);
         if (frac >= 0.2 && frac <= 0.8) {
           out.prediction_abs_error_sum += std::abs(c.predicted_end - r.end);

@@ -73,6 +73,16 @@ struct ExecutedTask {
   bool out_of_plan = false;   ///< a person did a task planned for a robot
 };
 
+/// One OE-DTW estimate of a running human task's end, at a tracker tick (two_layer).
+struct EndEstimate {
+  double t = 0.0;              ///< s since the cycle's start
+  int task = -1;
+  int worker = -1;
+  double start = 0.0;          ///< s, when the task started
+  double nominal_end = 0.0;    ///< s, start + the model's duration
+  double predicted_end = 0.0;  ///< s, OE-DTW's estimate
+};
+
 struct CycleMetrics {
   double cycle_time = 0.0;  ///< s
   double robot_idle = 0.0;  ///< sum over robots of (cycle time - busy time), s
@@ -88,6 +98,7 @@ struct CycleMetrics {
   int prediction_samples = 0;
   bool completed = false;
   std::vector<ExecutedTask> executed;
+  std::vector<EndEstimate> end_estimates;  ///< every tracker tick's estimate, in time order
 };
 
 class LineSimulation;

@@ -3,6 +3,7 @@
 #include "tandem/scheduling/line_simulation.hpp"
 
 #include <bit>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <tuple>
@@ -103,6 +104,44 @@ TEST(LineSimulation, OeDtwPredictsHumanFinishBetterThanTheNominalDuration) {
     nominal += c.nominal_abs_error_sum;
   }
   EXPECT_LT(dtw, 0.7 * nominal);
+}
+
+// The end estimates a live view shows (CycleMetrics::end_estimates): each belongs to a person's
+// task while it runs, and OE-DTW's last estimate before a task ends is nearer its true end than
+// the model's nominal duration (pace sigma 0.3; the first estimates are the nominal ones).
+TEST(LineSimulation, EndEstimatesFollowTheRunningHumanTaskTowardsItsEnd) {
+  const TaskModel m = counterweight();
+  MilpPlannerService layer1;
+  LineSimParams p;
+  p.human_pace_sigma = 0.3;
+  p.robot_failure_probability = p.out_of_plan_probability = 0.0;
+  LineSimulation sim(m, solve_schedule(m), layer1, p);
+  double last_error = 0.0, nominal_error = 0.0;
+  int tasks = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const CycleMetrics c = sim.run_cycle(Method::two_layer, seed);
+    ASSERT_FALSE(c.end_estimates.empty());
+    for (std::size_t k = 1; k < c.end_estimates.size(); ++k) ASSERT_GE(c.end_estimates[k].t, c.end_estimates[k - 1].t);
+    for (const ExecutedTask& e : c.executed) {
+      const EndEstimate* last = nullptr;
+      for (const EndEstimate& x : c.end_estimates) {
+        if (x.task != e.task || x.worker != e.worker || x.start != e.start) continue;
+        ASSERT_GE(x.t, e.start);
+        ASSERT_LE(x.t, e.end);
+        ASSERT_TRUE(std::isfinite(x.predicted_end));
+        ASSERT_NEAR(x.nominal_end, e.start + m.duration(e.task, e.worker), 1e-12);
+        last = &x;
+      }
+      if (last == nullptr) continue;  // a robot's task, or a person's without a hand path
+      last_error += std::abs(last->predicted_end - e.end);
+      nominal_error += std::abs(last->nominal_end - e.end);
+      ++tasks;
+    }
+  }
+  ASSERT_GT(tasks, 20);
+  std::printf("last OE-DTW estimate before the end: mean error %.2f s, nominal %.2f s (%d tasks)\n",
+              last_error / tasks, nominal_error / tasks, tasks);
+  EXPECT_LT(last_error, 0.1 * nominal_error);  // measured 0.05 s against 4.16 s: the last tick is one tracker period before the end
 }
 
 // Layer 2 on people whose pace varies within a task (pauses and speed changes along the hand
