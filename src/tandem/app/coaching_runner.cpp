@@ -9,6 +9,7 @@
 
 #include "tandem/app/coaching_stage.hpp"
 #include "tandem/app/intent_wander.hpp"
+#include "tandem/app/joint_columns.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/run_output.hpp"
@@ -216,14 +217,9 @@ class CoachingTruth : public runtime::Stage {
         nominal_k_(s.coaching.controller.coaching.stiffness.nominal),
         tank_floor_(s.coaching.controller.coaching.stiffness.tank.min_energy),
         signals_every_(std::max(1L, std::lround(s.controller_rate / s.record_rate))),
+        dof_(static_cast<int>(s.robot_description.joints.size())),
         signals_(std::make_shared<runtime::Recorder>(
-            std::vector<std::string>{"t",          "phase",       "force_x",     "force_y",
-                                     "force_z",    "stiffness_x", "stiffness_z", "damping_x",
-                                     "braking",    "tank_energy", "speed",       "ref_x",
-                                     "ref_y",      "ref_z",       "setpoint_x",  "setpoint_y",
-                                     "setpoint_z", "tcp_x",       "tcp_y",       "tcp_z",
-                                     "intent_x",   "intent_y",    "intent_z"},
-            periods(s, period) / static_cast<std::size_t>(signals_every_) + 2)),
+            signals_columns(dof_), periods(s, period) / static_cast<std::size_t>(signals_every_) + 2)),
         trace_(trace_channels(), periods(s, period)) {}
   const char* name() const noexcept override { return "coaching_truth"; }
 
@@ -231,6 +227,18 @@ class CoachingTruth : public runtime::Stage {
     return static_cast<std::size_t>(s.duration / period) + 16;
   }
   static constexpr std::size_t kSharedChannels = 11;  // t ... speed, in both recordings
+  static constexpr std::size_t kPointChannels = 12;   // reference, set-point, TCP, intent (x, y, z)
+  /// signals.csv: the shared channels, the four points, then the measured q_1..q_dof.
+  static std::vector<std::string> signals_columns(int dof) {
+    std::vector<std::string> c = {"t",          "phase",       "force_x",     "force_y",
+                                  "force_z",    "stiffness_x", "stiffness_z", "damping_x",
+                                  "braking",    "tank_energy", "speed",       "ref_x",
+                                  "ref_y",      "ref_z",       "setpoint_x",  "setpoint_y",
+                                  "setpoint_z", "tcp_x",       "tcp_y",       "tcp_z",
+                                  "intent_x",   "intent_y",    "intent_z"};
+    append_joint_columns(c, dof);
+    return c;
+  }
   static std::vector<std::string> trace_channels() {
     return {"t",           "phase",       "force_x",   "force_y", "force_z",
             "stiffness_x", "stiffness_z", "damping_x", "braking", "tank",
@@ -320,6 +328,7 @@ class CoachingTruth : public runtime::Stage {
       for (std::size_t i = 0; i < std::size(points); ++i)
         for (int a = 0; a < 3; ++a)
           signals_->set(kSharedChannels + 3 * i + static_cast<std::size_t>(a), (*points[i])[a]);
+      set_joint_columns(*signals_, kSharedChannels + kPointChannels, cy.measurement->q, dof_);
     }
   }
   /// signals.csv, shared with the run's result.
@@ -347,6 +356,7 @@ class CoachingTruth : public runtime::Stage {
   double last_tank_ = 0, release_time_ = -1;
   bool have_tank_ = false;
   long signals_every_, k_ = 0;
+  int dof_;
   std::shared_ptr<runtime::Recorder> signals_;
   runtime::Recorder trace_;
 };

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "tandem/app/controller_events.hpp"
+#include "tandem/app/joint_columns.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/run_output.hpp"
@@ -49,6 +50,7 @@ class GuidingProgram : public runtime::Stage {
                     &run_.port_energy, &run_.storage, &run_.passivity_margin, &run_.force_norm})
       v->reserve(n);
     for (auto& v : velocity_) v.reserve(n);
+    run_.q.reserve(n * s.robot_description.joints.size());
     run_.dot.reserve(n);
     const auto& tank = s.guiding.controller.stability.adaptation.tank;
     run_.metrics.tank_floor = tank.min_energy;
@@ -158,6 +160,9 @@ class GuidingProgram : public runtime::Stage {
     run_.tcp_x.push_back(x.x());
     run_.tcp_y.push_back(x.y());
     run_.tcp_z.push_back(x.z());
+    for (std::size_t j = 0; j < s_.robot_description.joints.size(); ++j)
+      run_.q.push_back(j < static_cast<std::size_t>(cy.measurement->q.size()) ? cy.measurement->q[static_cast<Eigen::Index>(j)]
+                                                                              : std::numeric_limits<double>::quiet_NaN());
     const Vec3 target = task_.tcp_target(tau_);  // comparable with the TCP columns
     run_.intent_x.push_back(target.x());
     run_.intent_y.push_back(target.y());
@@ -313,10 +318,12 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
   r.folder = start_run_folder(o, s);
   write_summary(r);
   const long every = std::max(1L, std::lround(s.controller_rate / s.record_rate));
-  runtime::Recorder log({"t", "velocity", "psi", "psi_velocity_term", "psi_acceleration_term", "detected", "inertia", "tank_energy", "baseline_index", "force",
-                 "arm_stiffness", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z", "port_force", "port_velocity",
-                 "port_energy", "storage", "passivity_margin"},
-                run.t.size() / static_cast<std::size_t>(every) + 2);
+  std::vector<std::string> columns = {"t", "velocity", "psi", "psi_velocity_term", "psi_acceleration_term", "detected", "inertia", "tank_energy", "baseline_index", "force",
+                                      "arm_stiffness", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z", "port_force", "port_velocity",
+                                      "port_energy", "storage", "passivity_margin"};
+  const std::size_t first_q = columns.size(), dof = s.robot_description.joints.size();
+  append_joint_columns(columns, static_cast<int>(dof));
+  runtime::Recorder log(columns, run.t.size() / static_cast<std::size_t>(every) + 2);
   for (std::size_t i = 0; i < run.t.size(); i += static_cast<std::size_t>(every)) {
     log.new_row();
     const double row[] = {run.t[i], run.velocity[i], run.psi[i], run.psi_velocity[i], run.psi_acceleration[i], run.detected[i], run.inertia[i], run.tank[i],
@@ -324,6 +331,7 @@ RunResult run_guiding(const Scenario& s, const RunOptions& o) {
                           run.tcp_z[i], run.intent_x[i], run.intent_y[i], run.intent_z[i], run.port_force[i], run.port_velocity[i],
                           run.port_energy[i], run.storage[i], run.passivity_margin[i]};
     for (std::size_t c = 0; c < std::size(row); ++c) log.set(c, row[c]);
+    for (std::size_t j = 0; j < dof && (i + 1) * dof <= run.q.size(); ++j) log.set(first_q + j, run.q[i * dof + j]);
   }
   log.write_csv(r.folder / "signals.csv");
   run.events.write_csv(r.folder / "events.csv");

@@ -57,6 +57,7 @@ struct GuidingRun {
   std::vector<double> force_norm;  ///< N, ‖F‖ of the contact-force estimate (what the interlock sees)
   std::vector<double> t, velocity, psi, psi_velocity, psi_acceleration, detected, inertia, tank, baseline_index, force, stiffness;
   std::vector<double> tcp_x, tcp_y, tcp_z, intent_x, intent_y, intent_z;
+  std::vector<double> q;  ///< rad, the measured joint angles, dof per sample (row-major)
   /// Port of the admittance (world frame, the main axis of the task): wrench given to it and
   /// its velocity; E_in, the storage H = ½ ẋᵀMẋ and the margin of eq. (3.24), all J.
   std::vector<double> port_force, port_velocity, port_energy, storage, passivity_margin;

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "tandem/app/controller_events.hpp"
+#include "tandem/app/joint_columns.hpp"
 #include "tandem/app/painting_path.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
@@ -46,15 +47,19 @@ class Painter : public runtime::Stage {
 class WalkthroughTruth : public runtime::Stage {
  public:
   WalkthroughTruth(const WalkthroughStage& w, const Painter& painter, const PaintingPath& path,
-                   const runtime::SimProbe& probe, double period, runtime::WorkerLane& lane, std::size_t log_rows)
+                   const runtime::SimProbe& probe, double period, runtime::WorkerLane& lane, std::size_t log_rows,
+                   int dof)
       : w_(w), painter_(painter), path_(path), probe_(probe), lane_(lane), speed_meter_(probe, period),
-        reserve_(*this, period), log_(columns(), log_rows) {}
+        reserve_(*this, period), log_(columns(dof), log_rows), dof_(dof) {}
   const char* name() const noexcept override { return "walkthrough_truth"; }
 
-  static std::vector<std::string> columns() {
-    return {"t", "phase", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z", "speed",
-            "contact_fx", "contact_fy", "contact_fz", "static_fx", "static_fy", "static_fz",
-            "spray", "status", "guiding"};
+  /// The 200 Hz log's columns; the measured joint angles q_1..q_dof last (run.mcap's robot).
+  static std::vector<std::string> columns(int dof) {
+    std::vector<std::string> c = {"t", "phase", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z", "speed",
+                                  "contact_fx", "contact_fy", "contact_fz", "static_fx", "static_fy", "static_fz",
+                                  "spray", "status", "guiding"};
+    append_joint_columns(c, dof);
+    return c;
   }
 
   void update(runtime::Cycle& c) noexcept override {
@@ -92,6 +97,7 @@ class WalkthroughTruth : public runtime::Stage {
                           speed, fc.x(), fc.y(), fc.z(), fs.x(), fs.y(), fs.z(),
                           path_.spray_on(t) ? 1.0 : 0.0, static_cast<double>(w_.status()), w_.guiding() ? 1.0 : 0.0};
       log_.add_row(v, std::size(v));
+      set_joint_columns(log_, std::size(v), c.measurement->q, dof_);
     }
   }
   const runtime::Recorder& log() const { return log_; }
@@ -121,6 +127,7 @@ class WalkthroughTruth : public runtime::Stage {
   runtime::TcpSpeedMeter speed_meter_;
   Reserve reserve_;
   runtime::Recorder log_;
+  int dof_;
   long k_ = 0;
 };
 
@@ -144,7 +151,8 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
   Painter painter(program, path, handle_offset, rig.person);
   // Room for the 200 Hz log up to the time limit, so that recording never allocates.
   const auto log_rows = static_cast<std::size_t>(time_limit * s.controller_rate / 5.0) + 16;
-  WalkthroughTruth truth(program, painter, path, rig.probe, period, rig.lane, log_rows);
+  WalkthroughTruth truth(program, painter, path, rig.probe, period, rig.lane, log_rows,
+                         static_cast<int>(robot.joints.size()));
   rig.add(o.stages_before).add(program).add(painter).add(truth).add(o.stages_after);
   const double wall = run_with_progress(rig, robot.home, s.name, o.progress, expected, std::numeric_limits<long>::max(),
                                         [&] { return program.done() || !(cell.time() < time_limit); })
