@@ -1,6 +1,7 @@
 // The live server (`tandem serve --replay`) against the Foxglove ecosystem's own client:
 // @foxglove/ws-protocol's FoxgloveClient over the `ws` package. The run folder is written here
-// with @mcap/core's McapWriter (so our MCAP reader is checked against theirs too).
+// with @mcap/core's McapWriter (so our MCAP reader is checked against theirs too). Last, a live
+// run (`tandem run scenarios/demo.yaml --live`): what a client gets equals the run's signals.csv.
 "use strict";
 const { test, before, after } = require("node:test");
 const assert = require("node:assert/strict");
@@ -239,4 +240,55 @@ test("the counters on exit", async () => {
   assert.equal(c.oversized_closed, 1);
   assert.ok(c.http_not_found >= 12);
   assert.ok(c.clients_accepted >= 7);
+});
+
+test("tandem run <demo> --live: a signals run streams its robot and its signals while it runs", async () => {
+  const SRC = process.env.TANDEM_SOURCE_DIR;
+  const out = path.join(OUT, "demo-live");
+  const proc = spawn(BIN, ["run", path.join(SRC, "scenarios/demo.yaml"), "--live", "--port", "0", "--json",
+                           "--live-wait", "1", "--duration", "4", "--out", out], { stdio: ["ignore", "pipe", "inherit"] });
+  const lines = [];
+  const exited = new Promise((r) => proc.on("exit", (code) => r(code)));
+  const rl = readline.createInterface({ input: proc.stdout });
+  const first = new Promise((resolve, reject) => {
+    rl.on("line", (l) => { lines.push(l); if (lines.length === 1) resolve(JSON.parse(l)); });
+    proc.on("exit", (code) => reject(new Error(`tandem run --live exited ${code} before listening`)));
+  });
+  const { port } = await first;
+  const ws = new WebSocket(`ws://127.0.0.1:${port}/`, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+  const client = new FoxgloveClient({ ws });
+  client.on("error", () => {});
+  const topicOf = new Map();
+  const got = new Map();
+  // Subscribe to every channel as it is advertised (/plot/signals comes when the run starts).
+  client.on("advertise", (chs) => { for (const ch of chs) topicOf.set(client.subscribe(ch.id), ch.topic); });
+  client.on("message", (m) => {
+    const t = topicOf.get(m.subscriptionId);
+    if (!got.has(t)) got.set(t, []);
+    got.get(t).push(JSON.parse(new TextDecoder().decode(m.data)));
+  });
+  const code = await exited;
+  ws.close();
+  assert.ok(code === 0 || code === 1, `tandem run exited ${code}`);
+  const runFolder = JSON.parse(lines.find((l) => l.includes("run_folder"))).run_folder;
+  const [head, ...rows] = fs.readFileSync(path.join(runFolder, "signals.csv"), "utf8").trim().split("\n");
+  const names = head.split(",");
+  const byTime = new Map(rows.map((r) => { const v = r.split(","); return [Number(v[0]).toFixed(6), v]; }));
+  // /plot/signals: 50 Hz rows equal to signals.csv; at most the first few missed before the
+  // subscription to the late advertisement arrived.
+  const signals = got.get("/plot/signals") || [];
+  assert.ok(signals.length >= 190 && signals.length <= 201, `${signals.length} /plot/signals messages in 4 s`);
+  for (const m of signals) {
+    const row = byTime.get(m.t.toFixed(6));
+    assert.ok(row, `a signals.csv row at ${m.t}`);
+    for (const n of ["tcp_x", "q_1", "arm_stiffness"]) {
+      const want = Number(row[names.indexOf(n)]);
+      assert.ok(Math.abs(m[n] - want) <= 1e-9 * Math.max(1, Math.abs(want)), `${n} at ${m.t}: ${m[n]} vs ${want}`);
+    }
+  }
+  // The robot's link capsules at 50 Hz.
+  const scene = got.get("/scene") || [];
+  assert.ok(scene.length >= 195, `${scene.length} /scene frames`);
+  assert.ok(scene.every((f) => f.entities.some((e) => e.id === "robot" && e.cylinders.length >= 6)));
+  assert.ok((got.get("/capsules") || []).length >= 195);
 });

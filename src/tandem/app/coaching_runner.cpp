@@ -4,12 +4,14 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "tandem/app/coaching_stage.hpp"
 #include "tandem/app/intent_wander.hpp"
 #include "tandem/app/joint_columns.hpp"
+#include "tandem/app/live_signals_tap.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/run_output.hpp"
@@ -362,12 +364,18 @@ class CoachingTruth : public runtime::Stage {
 };
 
 
+/// signals.csv columns that feed /plot/interaction (run.mcap and --live).
+InteractionFields coaching_interaction_fields(const Scenario& s) {
+  return {{{"tank_j", "tank_energy"}, {"stiffness", "stiffness_x"}},
+          {{"tank_min_j", s.coaching.controller.coaching.stiffness.tank.min_energy}}};
+}
+
 }  // namespace
 
 CoachingRun simulate_coaching(const Scenario& s, bool progress,
                               const std::vector<runtime::Stage*>& stages_before,
                               const std::vector<runtime::Stage*>& stages_after,
-                              int worker_latency_periods) {
+                              int worker_latency_periods, const RunOptions* live_options) {
   const model::RobotDescription& robot = s.robot_description;
   const model::ToolDescription& tool = *s.tool_description;
   const CoachingScenario& c = s.coaching;
@@ -404,9 +412,15 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
   CoachingStage program(s, nominal, period, rig.lane);
   CoachingTruth truth(s, program, op, rig.probe, period);
   rig.add(stages_before).add(op).add(program).add(truth).add(stages_after);
+  const RunOptions* lo = live_options != nullptr && live_options->live != nullptr ? live_options : nullptr;
+  std::optional<LiveSignalsTap> live;
+  if (lo != nullptr) live.emplace(*lo->live, s, *truth.signals(), coaching_interaction_fields(s));
   const runtime::SimRunStats stats =
       run_with_progress(rig, robot.home, s.name, progress, s.duration,
-                        std::lround(s.duration / cell.physics_dt()), {}, 400);
+                        std::lround(s.duration / cell.physics_dt()), {}, 400, lo ? lo->live_pace : 0.0,
+                        lo ? lo->live_lateness : nullptr);
+  if (lo && lo->live_overruns) *lo->live_overruns = stats.overruns;
+  live.reset();  // after the loop's last row: sends the rows left
   const double sim_time = cell.time(), wall = stats.wall_time;
   run.model_xml = cell.mjcf();
   run.joins = program.joins();
@@ -757,7 +771,7 @@ const char* kAxis[3] = {"x", "y", "z"};
 
 RunResult run_coaching(const Scenario& s, const RunOptions& o) {
   const CoachingRun run =
-      simulate_coaching(s, o.progress, o.stages_before, o.stages_after, o.worker_latency_periods);
+      simulate_coaching(s, o.progress, o.stages_before, o.stages_after, o.worker_latency_periods, &o);
   RunResult r;
   r.scenario = s.name;
   r.metrics = run.metrics;
@@ -766,10 +780,7 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
   write_summary(r);
   run.signals->write_csv(r.folder / "signals.csv");
   run.events.write_csv(r.folder / "events.csv");
-  write_run_mcap(r.folder, s,
-                 {run.signals.get(), &run.events,
-                  {{{"tank_j", "tank_energy"}, {"stiffness", "stiffness_x"}},
-                   {{"tank_min_j", s.coaching.controller.coaching.stiffness.tank.min_energy}}}});
+  write_run_mcap(r.folder, s, {run.signals.get(), &run.events, coaching_interaction_fields(s)});
 
   // Shaded: correcting (phase 1); the rejoining phases are in the phase trace.
   std::vector<std::pair<double, double>> bands;

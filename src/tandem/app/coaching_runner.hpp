@@ -56,10 +56,11 @@ struct CoachingRun {
 
 /// Simulates the scenario and evaluates it; nothing is written. The stages run before and after
 /// the runner's own each period (tests); joins take worker_latency_periods on the worker lane.
+/// `live` (RunOptions' live fields; null: none): the signals stream while the run is paced.
 CoachingRun simulate_coaching(const Scenario& s, bool progress = false,
                               const std::vector<runtime::Stage*>& stages_before = {},
                               const std::vector<runtime::Stage*>& stages_after = {},
-                              int worker_latency_periods = 0);
+                              int worker_latency_periods = 0, const RunOptions* live = nullptr);
 
 /// simulate_coaching() plus the run folder (config, model, signals.csv, summary, plots, report).
 RunResult run_coaching(const Scenario& s, const RunOptions& o);

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -16,10 +17,11 @@
 namespace tandem::app {
 
 LiveRunResult run_live(const Scenario& s, RunOptions o, const LiveRunOptions& l) {
-  if (s.type != "safety")
+  const bool safety = s.type == "safety";
+  if (!safety && s.type != "cartesian_tracking" && s.type != "walkthrough" && s.type != "coaching")
     throw ConfigError(s.source_file.string(), "type", s.type,
-                      "a safety scenario for --live (the others stream through run.mcap and "
-                      "`tandem serve --replay` so far)");
+                      "safety, cartesian_tracking, walkthrough or coaching for --live (the others "
+                      "stream through run.mcap and `tandem serve --replay`)");
   if (!(l.pace > 0.0))
     throw ConfigError("command line", "--live-pace", fmt::format("{}", l.pace), "> 0");
   LiveServerOptions so;
@@ -29,11 +31,13 @@ LiveRunResult run_live(const Scenario& s, RunOptions o, const LiveRunOptions& l)
   so.metadata = {{"tandem.mode", "live"}, {"tandem.scenario", s.name}};
   so.keep_tap_times = !l.tap_times_csv.empty();
   LiveServer server(so);
-  // The safety run's channels (its run.mcap's), advertised now so that clients subscribe before
-  // the first message instead of missing it.
-  for (const Topic t :
-       {Topic::scene, Topic::tf, Topic::capsules, Topic::safety_plot, Topic::events})
-    server.add_channel(log_channel(t));
+  // The run's channels (its run.mcap's), advertised now so that clients subscribe before the
+  // first message instead of missing it; a signals run's /plot/signals (its schema names the
+  // recorder's columns) and /plot/interaction (if it has one) when the run starts.
+  const std::vector<Topic> topics = safety ? std::vector<Topic>{Topic::scene, Topic::tf, Topic::capsules,
+                                                                Topic::safety_plot, Topic::events}
+                                           : std::vector<Topic>{Topic::scene, Topic::tf, Topic::capsules};
+  for (const Topic t : topics) server.add_channel(log_channel(t));
   std::cout << listening_line(server, l.json, "the live run of " + s.name) << std::endl;
   if (l.wait_clients > 0) {
     const auto t0 = std::chrono::steady_clock::now();

@@ -54,29 +54,41 @@ void RunLog::add_events(const runtime::EventLog& events) {
   }
 }
 
+namespace {
+std::size_t column_index(const std::vector<std::string>& columns, const std::string& name) {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) throw std::out_of_range("signals: no column '" + name + "'");
+  return static_cast<std::size_t>(it - columns.begin());
+}
+}  // namespace
+
+SignalsRows::SignalsRows(RunLog& log, const std::vector<std::string>& columns, const InteractionFields& fields,
+                         double signals_period_s)
+    : log_(log), columns_(columns), t_(column_index(columns, "t")), constants_(fields.constants), every_(signals_period_s) {
+  log_.add_channel(signals_channel(columns_));
+  for (const auto& [field, column] : fields.columns) mapped_.emplace_back(field, column_index(columns_, column));
+  interaction_ = !mapped_.empty() || !constants_.empty();
+  if (interaction_) log_.add_channel(log_channel(Topic::interaction));
+}
+
+void SignalsRows::row(const runtime::Recorder& signals, std::size_t i) {
+  const double time = signals.at(i, t_);
+  if (every_.take(time)) {
+    nlohmann::json row = nlohmann::json::object();
+    for (std::size_t c = 0; c < columns_.size(); ++c) row[columns_[c]] = csv_number(signals.at(i, c));
+    log_.add(Topic::signals, time, row);
+  }
+  if (!interaction_) return;
+  nlohmann::json m = {{"t", csv_number(time)}};
+  for (const auto& [field, c] : mapped_) m[field] = csv_number(signals.at(i, c));
+  for (const auto& [field, v] : constants_) m[field] = csv_number(v);
+  log_.add(Topic::interaction, time, m);
+}
+
 void RunLog::add_signals(const runtime::Recorder& signals, const InteractionFields& fields,
                          double signals_period_s) {
-  const std::vector<std::string>& columns = signals.channels();
-  add_channel(signals_channel(columns));
-  const std::size_t t = signals.channel("t");
-  std::vector<std::pair<std::string, std::size_t>> mapped;
-  for (const auto& [field, column] : fields.columns) mapped.emplace_back(field, signals.channel(column));
-  const bool interaction = !mapped.empty() || !fields.constants.empty();
-  if (interaction) add_channel(log_channel(Topic::interaction));
-  PeriodPicker every(signals_period_s);
-  for (std::size_t i = 0; i < signals.rows(); ++i) {
-    const double time = signals.at(i, t);
-    if (every.take(time)) {
-      nlohmann::json row = nlohmann::json::object();
-      for (std::size_t c = 0; c < columns.size(); ++c) row[columns[c]] = csv_number(signals.at(i, c));
-      add(Topic::signals, time, row);
-    }
-    if (!interaction) continue;
-    nlohmann::json m = {{"t", csv_number(time)}};
-    for (const auto& [field, c] : mapped) m[field] = csv_number(signals.at(i, c));
-    for (const auto& [field, v] : fields.constants) m[field] = csv_number(v);
-    add(Topic::interaction, time, m);
-  }
+  SignalsRows rows(*this, signals.channels(), fields, signals_period_s);
+  for (std::size_t i = 0; i < signals.rows(); ++i) rows.row(signals, i);
 }
 
 void RunLog::replay(runtime::LogSink& sink) const {

@@ -40,6 +40,27 @@ class PeriodPicker {
   double next_ = -1e300;
 };
 
+class RunLog;
+
+/// What RunLog::add_signals() writes, one row at a time (a live tap calls row() as rows are
+/// committed; add_signals() for every row after the run).
+class SignalsRows {
+ public:
+  /// Adds the channels to `log`; `columns` are the recorder's (one named "t", s).
+  SignalsRows(RunLog& log, const std::vector<std::string>& columns, const InteractionFields& fields = {},
+              double signals_period_s = 0.02);
+  void row(const runtime::Recorder& signals, std::size_t i);
+
+ private:
+  RunLog& log_;
+  std::vector<std::string> columns_;
+  std::size_t t_ = 0;
+  std::vector<std::pair<std::string, std::size_t>> mapped_;
+  std::vector<std::pair<std::string, double>> constants_;
+  bool interaction_ = false;
+  PeriodPicker every_;
+};
+
 class RunLog {
  public:
   /// Adds the channel once (a second call with the same id is ignored).

@@ -1,6 +1,7 @@
 #include "tandem/app/scenario_runner.hpp"
 
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include "tandem/app/coaching_runner.hpp"
 #include "tandem/app/excitation_runner.hpp"
 #include "tandem/app/guiding_runner.hpp"
+#include "tandem/app/live_signals_tap.hpp"
 #include "tandem/app/prediction_loop_runner.hpp"
 #include "tandem/app/report_html.hpp"
 #include "tandem/app/run_mcap.hpp"
@@ -291,9 +293,15 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   OperatorIntent intent(tracker, rig.person, p_tcp_handle, s.operator_push);
   TrackingMetrics recorder(tracker, rig.probe, every, rows, robot.dof());
   rig.add(o.stages_before).add(tracker).add(intent).add(recorder).add(o.stages_after);
-  const double wall = run_with_progress(rig, robot.home, s.name, o.progress, s.duration,
-                                        std::lround(s.duration / cell.physics_dt()))
-                          .wall_time;
+  const InteractionFields fields{{{"stiffness", "arm_stiffness"}}, {}};  // run.mcap's and --live's
+  std::optional<LiveSignalsTap> live;
+  if (o.live != nullptr) live.emplace(*o.live, s, recorder.log(), fields);
+  const runtime::SimRunStats stats =
+      run_with_progress(rig, robot.home, s.name, o.progress, s.duration, std::lround(s.duration / cell.physics_dt()), {},
+                        200, o.live ? o.live_pace : 0.0, o.live ? o.live_lateness : nullptr);
+  const double wall = stats.wall_time;
+  if (o.live && o.live_overruns) *o.live_overruns = stats.overruns;
+  live.reset();  // after the loop's last row: sends the rows left
 
   RunResult r;
   r.scenario = s.name;
@@ -331,7 +339,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   r.folder = start_run_folder(o, s, cell.mjcf());
   recorder.log().write_csv(r.folder / "signals.csv");
   rig.events.write_csv(r.folder / "events.csv");
-  write_run_mcap(r.folder, s, {&recorder.log(), &rig.events, {{{"stiffness", "arm_stiffness"}}, {}}});
+  write_run_mcap(r.folder, s, {&recorder.log(), &rig.events, fields});
   write_plots(s, recorder.log(), r.folder, robot.dof());
   write_summary(r);
   write_run_report(r,

@@ -39,7 +39,8 @@ struct RunOptions {
   std::vector<runtime::Stage*> stages_before, stages_after;
   /// `tandem run --live`: the channels of the run that run.mcap holds go to this sink while
   /// it runs (through a RecorderTap, off the loop), and that run is paced to `live_pace` x
-  /// real time. Not owned; null: no live stream (and no pacing). Safety scenarios only so far.
+  /// real time. Not owned; null: no live stream (and no pacing). Safety, cartesian_tracking (demo),
+  /// walkthrough and coaching scenarios (live_run.cpp).
   runtime::LogSink* live = nullptr;
   double live_pace = 1.0;
   /// Filled by the live run when not null: its pacing (wake-up lateness, ns) and overruns.

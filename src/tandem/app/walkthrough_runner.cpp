@@ -1,12 +1,14 @@
 #include "tandem/app/walkthrough_runner.hpp"
 
 #include <limits>
+#include <optional>
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "tandem/app/controller_events.hpp"
 #include "tandem/app/joint_columns.hpp"
+#include "tandem/app/live_signals_tap.hpp"
 #include "tandem/app/painting_path.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
@@ -154,9 +156,16 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
   WalkthroughTruth truth(program, painter, path, rig.probe, period, rig.lane, log_rows,
                          static_cast<int>(robot.joints.size()));
   rig.add(o.stages_before).add(program).add(painter).add(truth).add(o.stages_after);
-  const double wall = run_with_progress(rig, robot.home, s.name, o.progress, expected, std::numeric_limits<long>::max(),
-                                        [&] { return program.done() || !(cell.time() < time_limit); })
-                          .wall_time;
+  const InteractionFields fields{};  // run.mcap's and --live's: the signals and the scene
+  std::optional<LiveSignalsTap> live;
+  if (o.live != nullptr) live.emplace(*o.live, s, truth.log(), fields);
+  const runtime::SimRunStats stats =
+      run_with_progress(rig, robot.home, s.name, o.progress, expected, std::numeric_limits<long>::max(),
+                        [&] { return program.done() || !(cell.time() < time_limit); }, 200,
+                        o.live ? o.live_pace : 0.0, o.live ? o.live_lateness : nullptr);
+  const double wall = stats.wall_time;
+  if (o.live && o.live_overruns) *o.live_overruns = stats.overruns;
+  live.reset();  // after the loop's last row: sends the rows left
 
   // Playback against the taught path: geometric distance, and error at the matching taught time.
   std::vector<Vec3> taught_xyz;
@@ -223,7 +232,7 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
   r.folder = start_run_folder(o, s, cell.mjcf());
   truth.log().write_csv(r.folder / "signals.csv");
   rig.events.write_csv(r.folder / "events.csv");
-  write_run_mcap(r.folder, s, {&truth.log(), &rig.events, {}});
+  write_run_mcap(r.folder, s, {&truth.log(), &rig.events, fields});
   program.taught().save(r.folder / "taught_path.csv");
   write_summary(r);
 
