@@ -45,9 +45,9 @@ function makeSafetyRun(dir) {
   return JSON.parse(out.trim().split('\n').pop()).run_folder;
 }
 
-/// `tandem serve --replay folder --port 0 --loop --json`; resolves to { url, child } once it listens.
-function serve(folder) {
-  const child = spawn(BINARY, ['serve', '--replay', folder, '--port', '0', '--loop', '--json'],
+/// `tandem serve --replay folder --port 0 --loop --json [extra]`; resolves to { url, child } once it listens.
+function serve(folder, extra = []) {
+  const child = spawn(BINARY, ['serve', '--replay', folder, '--port', '0', '--loop', '--json', ...extra],
                       { stdio: ['ignore', 'pipe', 'inherit'] });
   return new Promise((resolve, reject) => {
     const lines = readline.createInterface({ input: child.stdout });
@@ -199,7 +199,7 @@ test('page on tandem serve --replay of a scheduling run: the Gantt with OE-DTW e
   fs.mkdirSync(out);
   const run = execFileSync(BINARY, ['run', path.join(SOURCE, 'scenarios/scheduling-counterweight-line.yaml'),
                                     '--out', out, '--json'], { encoding: 'utf8', timeout: 120000 });
-  const { url, child } = await serve(JSON.parse(run.trim().split('\n').pop()).run_folder);
+  const { url, child } = await serve(JSON.parse(run.trim().split('\n').pop()).run_folder, ['--speed', '4']);
   const browser = await launch({ width: 1100, height: 800 });
   try {
     const page = browser.page;
