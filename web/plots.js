@@ -207,7 +207,9 @@ export const PLOT_SPECS = {
     ] },
   ],
   '/plot/intention': [
-    { title: 'Intention estimate', yLabel: 'probability', height: 120, yRange: [0, 1.02], series: [
+    { title: 'Intention decisions: pause commanded (1) or not (0)', yLabel: '[–]', height: 120,
+      yRange: [0, 1.02], series: [
+      { field: 'pause', label: 'pause', color: '#f85149', width: 1.8 },
       { field: 'probability', label: 'p', color: '#56d4dd', width: 1.8 },
     ] },
   ],

@@ -2,7 +2,8 @@
 // counting readable, and streamed), every foxglove.* message validates against
 // @foxglove/schemas' JSON Schemas (ajv), every tandem.* message against the schema the file
 // carries, and the plots equal the run's own CSV files. The runs are made here: a trimmed
-// safety scenario (1 person, CBF, 4 s) and the demo (4 s).
+// safety scenario (1 person, CBF, 4 s), the demo (4 s), the counterweight scheduling line and a
+// prediction closed loop (1 person, cbf+prediction, 8 s).
 'use strict';
 const test = require('node:test');
 const assert = require('node:assert/strict');
@@ -274,6 +275,43 @@ test('scheduling run: /schedule is the plan, then cycle 1 as run with OE-DTW end
     }
     assert.ok(estimated > 20, `${estimated} estimates`);
     assert.ok(ends.size > 10, 'OE-DTW moves the predicted ends');
+  } finally {
+    await fh.close();
+  }
+});
+
+test('prediction closed-loop run: clearance, intention decisions and events of cbf+prediction', async () => {
+  const out = path.join(OUT, 'prediction-loop');
+  fs.rmSync(out, { recursive: true, force: true });
+  fs.mkdirSync(out, { recursive: true });
+  execFileSync(BIN, ['run', path.join(SRC, 'scenarios/prediction-closed-loop.yaml'), '--people', '1',
+                     '--configs', 'cbf+prediction', '--duration', '8', '--out', out, '--json'],
+               { stdio: ['ignore', 'pipe', 'inherit'] });
+  const folder = path.join(out, fs.readdirSync(out)[0]);
+  const { fh, reader } = await openCounted(path.join(folder, 'run.mcap'));
+  try {
+    const topics = [...reader.channelsById.values()].map((c) => c.topic).sort();
+    assert.deepEqual(topics, ['/events', '/plot/intention', '/plot/safety']);
+    const meta = [];
+    for await (const m of reader.readMetadata({ name: 'tandem' })) meta.push(Object.fromEntries(m.metadata));
+    assert.equal(meta[0].method, 'cbf+prediction');
+    const byTopic = await readAll(reader);
+    checkSchemas(reader, byTopic);
+    const trace = readCsv(path.join(folder, 'trace-cbf_prediction.csv'));
+    const plot = byTopic.get('/plot/safety');
+    assert.equal(plot.length, trace.rows.length);
+    trace.col('clearance_m').forEach((c, i) => assert.ok(Math.abs(plot[i].value.clearance_m - Number(c)) <= 1e-9 * Math.max(1, Math.abs(Number(c))), `clearance row ${i}`));
+    trace.col('path_rate').forEach((c, i) => assert.ok(Math.abs(plot[i].value.rate - Number(c)) <= 1e-9, `rate row ${i}`));
+    const decisions = readCsv(path.join(folder, 'decisions.csv'));
+    const intention = byTopic.get('/plot/intention');
+    assert.ok(intention.length > 0, 'decisions in 8 s');
+    assert.equal(intention.length, decisions.rows.length);
+    intention.forEach((m, i) => {
+      assert.equal(m.value.decision, decisions.col('intention')[i]);
+      assert.equal(m.value.command, decisions.col('command')[i]);
+      assert.ok(Math.abs(m.value.t - Number(decisions.col('time')[i])) < 5e-4);
+    });
+    assert.equal(byTopic.get('/events').length, decisions.rows.length);
   } finally {
     await fh.close();
   }

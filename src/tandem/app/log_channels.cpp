@@ -87,7 +87,11 @@ std::string schema_of(Topic topic) {
           .dump();
     case Topic::intention:
       return object_schema("tandem.Intention", "An intention decision",
-                           {{"t", kNumber}, {"decision", kString}, {"probability", kNullableNumber}},
+                           {{"t", kNumber},
+                            {"decision", kString},
+                            {"command", kString},
+                            {"pause", kNumber},
+                            {"probability", kNullableNumber}},
                            {"t", "decision"})
           .dump();
     case Topic::schedule: {

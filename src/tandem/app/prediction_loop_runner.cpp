@@ -12,6 +12,7 @@
 #include "tandem/app/live_person_stage.hpp"
 #include "tandem/app/pick_place_source.hpp"
 #include "tandem/app/polyline_distance.hpp"
+#include "tandem/app/prediction_loop_log.hpp"
 #include "tandem/app/prediction_stage.hpp"
 #include "tandem/app/run_folder.hpp"
 #include "tandem/app/run_output.hpp"
@@ -618,6 +619,18 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
                                "time [s]", "rate", rates, moving}));
     images.push_back("reaction.svg");
   }
+  // run.mcap: CBF + prediction's first person when that configuration ran, else the first's.
+  if (!traces.empty()) {
+    std::size_t logged = 0;
+    for (std::size_t i = 0; i < pl.configurations.size() && i < traces.size(); ++i)
+      if (pl.configurations[i] == "cbf+prediction") logged = i;
+    const std::string& config = pl.configurations[logged];
+    for (const auto& st : stats)
+      if (st.config == config && st.seed == s.cell.seed) {
+        write_prediction_loop_log(r.folder / "run.mcap", s, config, st.seed, *traces[logged], st.events, ds);
+        break;
+      }
+  }
   write_summary(r);
 
   std::string table = fmt::format(
@@ -658,7 +671,8 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
                       pl.tuned_people, s.duration, 1e3 * ds),
       "Files: runs.csv (one row per configuration and person), reaches.csv (one row per reach), "
       "decisions.csv (one row per Alg. 2 decision or pause), "
-      "trace-<config>.csv (first person, 50 Hz), config.yaml, summary.json.",
+      "trace-<config>.csv (first person, 50 Hz), config.yaml, summary.json, run.mcap (the first person "
+      "of cbf+prediction: clearance, decisions, events; `tandem serve --replay`).",
       {{"Per configuration and person", table, {}},
        {"Tuned vs held-out people (stopped: reaches toward the robot whose tip was below 1 cm/s "
         "when the hand came within D_s, or which never came within it)",
