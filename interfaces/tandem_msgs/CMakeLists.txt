@@ -6,8 +6,9 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(std_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
+find_package(builtin_interfaces REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   msg/SkeletonFused.msg msg/BodyCapsules.msg msg/SafetyStatus.msg msg/IntentionDecision.msg
-  msg/TaskEvent.msg msg/ScheduleEntry.msg msg/Schedule.msg
-  DEPENDENCIES std_msgs geometry_msgs)
+  msg/TaskEvent.msg msg/ScheduleEntry.msg msg/Schedule.msg msg/SimTick.msg
+  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs)
 ament_package()

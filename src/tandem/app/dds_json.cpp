@@ -102,8 +102,29 @@ std::optional<nlohmann::json> wire_to_json(std::string_view type, const void* s)
   }
   if (type == "tandem_msgs::msg::dds_::BodyCapsules_") {
     const auto& m = as<tandem_msgs_msg_dds__BodyCapsules_>(s);
-    return json{{"header", j(m.header)},   {"a", arr(m.a)},         {"b", arr(m.b)},
-                {"radius", arr(m.radius)}, {"valid", arr(m.valid)}, {"known", m.known}};
+    return json{{"header", j(m.header)},
+                {"a", arr(m.a)},
+                {"b", arr(m.b)},
+                {"radius", arr(m.radius)},
+                {"valid", arr(m.valid)},
+                {"known", m.known},
+                {"velocity_a", arr(m.velocity_a)},
+                {"velocity_b", arr(m.velocity_b)},
+                {"acceleration_a", arr(m.acceleration_a)},
+                {"acceleration_b", arr(m.acceleration_b)},
+                {"age", arr(m.age)},
+                {"radius_rate", arr(m.radius_rate)},
+                {"radius_acceleration", arr(m.radius_acceleration)},
+                {"guarded", arr(m.guarded)},
+                {"guarded_parts", m.guarded_parts},
+                {"max_growth", m.max_growth},
+                {"guard_tripped", m.guard_tripped}};
+  }
+  if (type == "tandem_msgs::msg::dds_::SimTick_") {
+    const auto& m = as<tandem_msgs_msg_dds__SimTick_>(s);
+    return json{{"clock", j(m.clock)}, {"time", m.time},   {"index", m.index},
+                {"run", m.run},        {"seed", m.seed},   {"true_radii", m.true_radii},
+                {"end", m.end}};
   }
   if (type == "tandem_msgs::msg::dds_::SafetyStatus_") {
     const auto& m = as<tandem_msgs_msg_dds__SafetyStatus_>(s);

@@ -27,8 +27,9 @@ Pose flange_to_tcp(const Scenario& s) {
          (s.tool_description ? s.tool_description->tcp : Pose());
 }
 
-runtime::CellStatePublisherParams publisher_params(const Scenario& s) {
+runtime::CellStatePublisherParams publisher_params(const Scenario& s, const DdsRunOptions& o) {
   runtime::CellStatePublisherParams p;
+  p.qos.lease = o.lease;
   for (const auto& j : s.robot_description.joints) p.joint_names.push_back(j.name);
   p.queue = 256;
   return p;
@@ -38,7 +39,7 @@ runtime::CellStatePublisherParams publisher_params(const Scenario& s) {
 DdsRunPublisher::DdsRunPublisher(const Scenario& s, const DdsRunOptions& o)
     : participant_(dds_params(s, o)),
       kin_(s.robot_description, flange_to_tcp(s)),
-      publisher_(participant_, publisher_params(s)),
+      publisher_(participant_, publisher_params(s, o)),
       tap_(publisher_, o.rate, &kin_),
       rate_(o.rate),
       wait_readers_(o.wait_readers),

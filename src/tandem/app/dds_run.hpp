@@ -28,6 +28,8 @@ struct DdsRunOptions {
   /// rt/joint_states have matched: a fast simulated run is over before discovery otherwise.
   int wait_readers = 0;
   double wait_timeout = 10.0;
+  /// s, liveliness lease the state writers declare (0: infinite); `tandem node control` sets it.
+  double lease = 0.0;
 };
 
 class DdsRunPublisher {

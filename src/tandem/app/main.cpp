@@ -9,6 +9,7 @@
 #include "tandem/app/dds_commands.hpp"
 #include "tandem/app/dds_perf_command.hpp"
 #include "tandem/app/dds_run.hpp"
+#include "tandem/app/node_commands.hpp"
 #include "tandem/app/driver_choice.hpp"
 #include "tandem/app/excitation_runner.hpp"
 #include "tandem/app/live_run.hpp"
@@ -349,6 +350,7 @@ int main(int argc, char** argv) {
   app::add_rsi_commands(cli);
   app::add_dds_commands(cli);
   app::add_dds_perf_command(cli);
+  app::add_node_commands(cli);
 
   app::ScheduleOptions sched_opts;
   auto* schedule = cli.add_subcommand(
@@ -399,6 +401,7 @@ int main(int argc, char** argv) {
     if (const auto rc = app::run_rsi_command()) return *rc;
     if (const auto rc = app::run_dds_command()) return *rc;
     if (const auto rc = app::run_dds_perf_command()) return *rc;
+    if (const auto rc = app::run_node_command()) return *rc;
   } catch (const ConfigError& e) {
     // Every bad-input path of every command ends here: the loaders and option checks throw
     // ConfigError (file, line, key, value, what is allowed), never anything else.

@@ -20,6 +20,7 @@
 #include "tandem/app/run_output.hpp"
 #include "tandem/app/safety_person_stage.hpp"
 #include "tandem/app/safety_stage.hpp"
+#include "tandem/app/safety_tracking_source.hpp"
 #include "tandem/app/safety_tracking_stage.hpp"
 #include "tandem/app/scene_log.hpp"
 #include "tandem/app/scene_svg.hpp"
@@ -527,12 +528,10 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
     for (const auto& c :
          model::covering_capsules(*s.tool_description, robot.flange * robot.flange_to_tool_mount()))
       tool.push_back({kin.dof() - 1, c});
-  const model::HumanModel human = model::load_human(model::find_human_file(sc.human));
-  model::HumanModel seen_human = human;  // what the safety layer assumes: radii + tracking margin
-  for (double& r : seen_human.radius) r += sc.perfect_tracking ? 0.0 : sc.tracking_margin;
-  model::HumanModel seen_human_one_camera = human;
-  for (double& r : seen_human_one_camera.radius)
-    r += sc.perfect_tracking ? 0.0 : std::max(sc.tracking_margin, sc.single_camera_margin);
+  const SafetyHumanModels models = safety_human_models(sc);
+  const model::HumanModel& human = models.human;
+  const model::HumanModel& seen_human = models.seen;
+  const model::HumanModel& seen_human_one_camera = models.seen_one_camera;
   const PickPlacePath path(sc.path);
   // Start above the pick point with the home orientation turned about the base's z axis
   // towards it (a gripper pointing down for the UR5), from the home posture turned likewise.
@@ -559,6 +558,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   const std::string log_method =
       std::find(sc.methods.begin(), sc.methods.end(), "cbf") != sc.methods.end() ? "cbf" : sc.methods.front();
   std::unique_ptr<runtime::Recorder> log_scene;
+  int run_index = 0;
   for (const auto& name : sc.methods) {
     const SafetyMethod method = parse_safety_method(name);
     for (int k = 0; k < sc.people; ++k) {
@@ -575,8 +575,18 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       pp.seed = seed;
       SafetyPersonStage person(pp, human);
       runtime::Latest<TrackedPerson> tracked;
-      SafetyTrackingStage tracking(sc, seed, seen_human, seen_human_one_camera, human,
-                                   method == SafetyMethod::ssm, person, tracked);
+      // In-process tracking, or (tandem node control) a stage in its place that takes the
+      // tracking node's output.
+      std::optional<SafetyTrackingStage> local;
+      std::unique_ptr<runtime::Stage> remote;
+      if (o.safety_tracking)
+        remote = o.safety_tracking->make_stage({run_index, seed, method == SafetyMethod::ssm},
+                                               tracked);
+      else
+        local.emplace(sc, seed, seen_human, seen_human_one_camera, human,
+                      method == SafetyMethod::ssm, person, tracked);
+      ++run_index;
+      runtime::Stage& tracking = remote ? *remote : static_cast<runtime::Stage&>(*local);
       PickPlaceSource source(sc.path, X_start.orientation, period);
       SafetyStage safety(sc, method, kin, tool, source, tracked, person.body(), ik.q);
       PathRateGovernor governor(source, safety, sc.governor_start, sc.governor_stop);
@@ -598,7 +608,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
                     nominal, sc.filter.barriers.barrier.safety_distance);
       const runtime::SimRunStats run_stats = run_with_progress(
           rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
-          std::lround(s.duration / cell.physics_dt()), {}, 200, live ? o.live_pace : 0.0,
+          std::lround(s.duration / cell.physics_dt()), {}, 200, live ? o.live_pace : o.pace,
           live ? o.live_lateness : nullptr);
       if (live && o.live_overruns) *o.live_overruns = run_stats.overruns;
       stats.push_back(truth.finish());

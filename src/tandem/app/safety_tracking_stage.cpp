@@ -14,6 +14,17 @@ std::array<Pose, estimation::kMaxCameras> calibrated_poses(const SafetyScenario&
 
 }  // namespace
 
+SafetyHumanModels safety_human_models(const SafetyScenario& s) {
+  SafetyHumanModels m;
+  m.human = model::load_human(model::find_human_file(s.human));
+  m.seen = m.human;  // what the safety layer assumes: radii + tracking margin
+  for (double& r : m.seen.radius) r += s.perfect_tracking ? 0.0 : s.tracking_margin;
+  m.seen_one_camera = m.human;
+  for (double& r : m.seen_one_camera.radius)
+    r += s.perfect_tracking ? 0.0 : std::max(s.tracking_margin, s.single_camera_margin);
+  return m;
+}
+
 sim::SkeletonCameraParams SafetyTrackingStage::camera_params(const SafetyScenario& s, int seed,
                                                              int c) {
   sim::SkeletonCameraParams p = c == 0 ? s.primary_camera : s.secondary_camera;

@@ -31,6 +31,14 @@ struct TrackedPerson {
   estimation::FusedSkeleton fused;  ///< the fusion's estimate (ideal tracking: not set)
 };
 
+/// The person's models of a safety scenario: the true radii, and the radii plus the tracking
+/// margin with two cameras and with one (perfect tracking: no margin).
+struct SafetyHumanModels {
+  model::HumanModel human, seen, seen_one_camera;
+};
+/// Loads the scenario's human model file (ConfigError when it is missing or bad).
+SafetyHumanModels safety_human_models(const SafetyScenario& s);
+
 class SafetyTrackingStage : public runtime::Stage {
  public:
   /// `seen` and `seen_one_camera`: the models with the two- and one-camera margins; `true_radii`

@@ -20,6 +20,8 @@ class JitterHistogram;
 
 namespace tandem::app {
 
+class SafetyTrackingSource;
+
 struct RunOptions {
   std::filesystem::path runs_root = "runs";
   bool progress = true;            ///< progress bar on stderr (terminals only)
@@ -45,6 +47,12 @@ struct RunOptions {
   /// Filled by the live run when not null: its pacing (wake-up lateness, ns) and overruns.
   runtime::JitterHistogram* live_lateness = nullptr;
   long* live_overruns = nullptr;
+  /// Safety scenarios: the tracked person from this source instead of the in-process tracking
+  /// stage (`tandem node control`). Not owned; null: in-process.
+  SafetyTrackingSource* safety_tracking = nullptr;
+  /// Safety scenarios: every run paced to this x real time (0: as fast as it can; --live's
+  /// run takes live_pace).
+  double pace = 0.0;
 };
 
 struct MetricValue {

@@ -132,6 +132,62 @@ WireCheck decode(const tandem_msgs_msg_dds__SkeletonFused_& w, SkeletonSample& o
   return WireCheck::ok;
 }
 
+WireCheck decode(const tandem_msgs_msg_dds__BodyCapsules_& w, BodyCapsulesSample& out) noexcept {
+  if (w.header.stamp.nanosec >= kNanoPerSecond) return WireCheck::bad_stamp;
+  if (w.guarded_parts < 0 || w.guarded_parts > model::kBodyParts) return WireCheck::wrong_sizes;
+  if (!std::isfinite(w.max_growth)) return WireCheck::not_finite;
+  for (int i = 0; i < model::kBodyParts; ++i) {
+    if (std::isnan(w.age[i])) return WireCheck::not_finite;
+    if (!w.valid[i]) continue;
+    if (!finite(w.a[i]) || !finite(w.b[i]) || !std::isfinite(w.radius[i]) || w.radius[i] < 0.0 ||
+        !finite(w.velocity_a[i]) || !finite(w.velocity_b[i]) || !finite(w.acceleration_a[i]) ||
+        !finite(w.acceleration_b[i]) || !std::isfinite(w.radius_rate[i]) ||
+        !std::isfinite(w.radius_acceleration[i]))
+      return WireCheck::not_finite;
+  }
+  out.stamp = from_ros_time(w.header.stamp);
+  out.body.stamp = out.stamp;
+  for (int i = 0; i < model::kBodyParts; ++i) {
+    model::BodyCapsule& p = out.body.parts[static_cast<std::size_t>(i)];
+    p.capsule.a = vec(w.a[i]);
+    p.capsule.b = vec(w.b[i]);
+    p.capsule.radius = w.radius[i];
+    p.usable = w.valid[i];
+    p.velocity_a = vec(w.velocity_a[i]);
+    p.velocity_b = vec(w.velocity_b[i]);
+    p.acceleration_a = vec(w.acceleration_a[i]);
+    p.acceleration_b = vec(w.acceleration_b[i]);
+    p.age = w.age[i];
+    p.radius_rate = w.radius_rate[i];
+    p.radius_acceleration = w.radius_acceleration[i];
+    p.guarded = w.guarded[i];
+  }
+  out.known = w.known;
+  out.guarded_parts = w.guarded_parts;
+  out.max_growth = w.max_growth;
+  out.guard_tripped = w.guard_tripped;
+  return WireCheck::ok;
+}
+
+WireCheck decode(const tandem_msgs_msg_dds__SimTick_& w, SimTickSample& out) noexcept {
+  if (w.clock.nanosec >= kNanoPerSecond) return WireCheck::bad_stamp;
+  if (!std::isfinite(w.time)) return WireCheck::not_finite;
+  if (w.time < 0.0 || std::abs(w.time - from_ros_time(w.clock)) > 1e-6) return WireCheck::bad_stamp;
+  out.time = w.time;
+  out.index = w.index;
+  out.run = w.run;
+  out.seed = w.seed;
+  out.true_radii = w.true_radii;
+  out.end = w.end;
+  return WireCheck::ok;
+}
+
+WireCheck decode(const rosgraph_msgs_msg_dds__Clock_& w, ClockSample& out) noexcept {
+  if (w.clock.nanosec >= kNanoPerSecond) return WireCheck::bad_stamp;
+  out.stamp = from_ros_time(w.clock);
+  return WireCheck::ok;
+}
+
 JointStateEncoder::JointStateEncoder(std::vector<std::string> names, std::string frame_id)
     : names_(std::move(names)), frame_id_(std::move(frame_id)) {
   if (names_.size() > static_cast<std::size_t>(kMaxJoints))
@@ -191,5 +247,35 @@ tandem_msgs_msg_dds__SkeletonFused_ encode(const SkeletonSample& s,
 }
 
 rosgraph_msgs_msg_dds__Clock_ encode_clock(double t) noexcept { return {to_ros_time(t)}; }
+
+tandem_msgs_msg_dds__BodyCapsules_ encode(const BodyCapsulesSample& s,
+                                          const std::string& frame_id) noexcept {
+  tandem_msgs_msg_dds__BodyCapsules_ w{};
+  w.header = make_header(s.stamp, frame_id);
+  for (int i = 0; i < model::kBodyParts; ++i) {
+    const model::BodyCapsule& p = s.body.parts[static_cast<std::size_t>(i)];
+    w.a[i] = wire_point(p.capsule.a);
+    w.b[i] = wire_point(p.capsule.b);
+    w.radius[i] = p.capsule.radius;
+    w.valid[i] = p.usable;
+    w.velocity_a[i] = wire_vec(p.velocity_a);
+    w.velocity_b[i] = wire_vec(p.velocity_b);
+    w.acceleration_a[i] = wire_vec(p.acceleration_a);
+    w.acceleration_b[i] = wire_vec(p.acceleration_b);
+    w.age[i] = p.age;
+    w.radius_rate[i] = p.radius_rate;
+    w.radius_acceleration[i] = p.radius_acceleration;
+    w.guarded[i] = p.guarded;
+  }
+  w.known = s.known;
+  w.guarded_parts = s.guarded_parts;
+  w.max_growth = s.max_growth;
+  w.guard_tripped = s.guard_tripped;
+  return w;
+}
+
+tandem_msgs_msg_dds__SimTick_ encode(const SimTickSample& s) noexcept {
+  return {to_ros_time(s.time), s.time, s.index, s.run, s.seed, s.true_radii, s.end};
+}
 
 }  // namespace tandem::runtime

@@ -16,6 +16,7 @@
 #include "rosgraph_msgs.h"
 #include "sensor_msgs.h"
 #include "tandem/core/types.hpp"
+#include "tandem/model/human_body.hpp"
 #include "tandem/model/skeleton.hpp"
 #include "tandem_msgs.h"
 
@@ -57,6 +58,33 @@ struct SkeletonSample {
   double age = 0.0;  ///< s
 };
 
+/// tandem_msgs/BodyCapsules: the tracking's output as the safety layer takes it (robot base
+/// frame, m; body.stamp = stamp). The same capsules in-process and across processes: every
+/// field the barrier reads is on the wire, as the double it is.
+struct BodyCapsulesSample {
+  double stamp = 0.0;  ///< s, cell clock (ns on the wire)
+  model::HumanBody body;
+  bool known = false;
+  int guarded_parts = 0;
+  double max_growth = 0.0;  ///< m
+  bool guard_tripped = false;
+};
+
+/// tandem_msgs/SimTick: one period of a lock-step simulation (tandem_msgs.idl).
+struct SimTickSample {
+  double time = 0.0;  ///< s, the cell clock's exact value
+  std::int64_t index = 0;
+  std::uint32_t run = 0;
+  int seed = 0;
+  bool true_radii = false;
+  bool end = false;
+};
+
+/// rosgraph_msgs/Clock.
+struct ClockSample {
+  double stamp = 0.0;  ///< s
+};
+
 /// Why a received sample was refused.
 enum class WireCheck : std::uint8_t {
   ok,
@@ -76,6 +104,13 @@ WireCheck decode(const geometry_msgs_msg_dds__WrenchStamped_& w, WrenchSample& o
 WireCheck decode(const geometry_msgs_msg_dds__PoseStamped_& w, PoseSample& out) noexcept;
 /// Positions and orientations are checked for the joints marked valid only.
 WireCheck decode(const tandem_msgs_msg_dds__SkeletonFused_& w, SkeletonSample& out) noexcept;
+
+/// Usable capsules must be finite (ends, radius >= 0, motions); ages may be +inf (never
+/// measured), not NaN; guarded_parts 0..12.
+WireCheck decode(const tandem_msgs_msg_dds__BodyCapsules_& w, BodyCapsulesSample& out) noexcept;
+/// The time must be finite and not negative, and agree with clock (to 1 us).
+WireCheck decode(const tandem_msgs_msg_dds__SimTick_& w, SimTickSample& out) noexcept;
+WireCheck decode(const rosgraph_msgs_msg_dds__Clock_& w, ClockSample& out) noexcept;
 
 /// Fills a JointState wire struct from samples, pointing into buffers of its own (the names,
 /// the frame id and up to kMaxJoints values per sequence): encode() allocates nothing. The
@@ -108,5 +143,9 @@ geometry_msgs_msg_dds__PoseStamped_ encode(const PoseSample& s,
 tandem_msgs_msg_dds__SkeletonFused_ encode(const SkeletonSample& s,
                                            const std::string& frame_id) noexcept;
 rosgraph_msgs_msg_dds__Clock_ encode_clock(double t) noexcept;
+/// By value (fixed arrays, about 2 kB; the frame id must outlive the struct).
+tandem_msgs_msg_dds__BodyCapsules_ encode(const BodyCapsulesSample& s,
+                                          const std::string& frame_id) noexcept;
+tandem_msgs_msg_dds__SimTick_ encode(const SimTickSample& s) noexcept;
 
 }  // namespace tandem::runtime
