@@ -160,6 +160,11 @@ endforeach()
 if(TEST node.page)
   set_tests_properties(node.page PROPERTIES PROCESSORS 2)
 endif()
+# The node fault test runs two processes in wall time (a 1 kHz loop paced to the clock and its
+# tracking node) and checks a stop latency: beside CPU-bound tests it would measure the load.
+if(TEST node.node-faults)
+  set_tests_properties(node.node-faults PROPERTIES RUN_SERIAL TRUE)
+endif()
 
 # The sanitizer stage of CI (Makefile: test-sanitize-ci) builds the algorithm, simulation and
 # runtime modules' tests. One target that depends on them all: `cmake --build --target a b c`
