@@ -63,3 +63,14 @@ test("two nodes in lock-step give the in-process summary.json, seed for seed", a
   console.log(`in-process ${(t1 - t0) / 1e3} s, two nodes ${(t2 - t1) / 1e3} s wall; ` +
               `answer wait mean ${result.node.answer_wait_mean_ms.toFixed(3)} ms, max ${result.node.answer_wait_max_ms.toFixed(1)} ms`);
 });
+
+test("bad input: a scenario that is not a safety one, a lease of 0: exit 2 with one line", () => {
+  const demo = spawnSync(BIN, ["node", "control", path.join(SRC, "scenarios", "demo.yaml"), "--domain", DOMAIN], { encoding: "utf8" });
+  assert.equal(demo.status, 2, demo.stderr);
+  assert.match(demo.stderr, /^error: .*type.*safety/);
+  assert.equal(demo.stderr.trim().split("\n").length, 1, demo.stderr);
+  const lease = spawnSync(BIN, ["node", "tracking", SCENARIO, "--lease", "0", "--domain", DOMAIN], { encoding: "utf8" });
+  assert.equal(lease.status, 2, lease.stderr);
+  assert.match(lease.stderr, /--lease/);
+  assert.equal(lease.stderr.trim().split("\n").length, 1, lease.stderr);
+});

@@ -11,7 +11,7 @@ namespace tandem::app {
 void check(const NodeOptions& o) {
   const auto positive = [](const char* flag, double v) {
     if (!(v > 0.0) || !std::isfinite(v))
-      throw ConfigError(flag, "value", fmt::format("{}", v), "a finite number > 0");
+      throw ConfigError("tandem node", flag, fmt::format("{}", v), "a finite number > 0");
   };
   positive("--lease", o.lease);
   positive("--wait", o.wait);

@@ -31,6 +31,9 @@ TEST(DdsWire, TypeNamesAreTheRos2RmwNames) {
   EXPECT_STREQ(rosgraph_msgs_msg_dds__Clock__desc.m_typename, "rosgraph_msgs::msg::dds_::Clock_");
   EXPECT_STREQ(tandem_msgs_msg_dds__SkeletonFused__desc.m_typename,
                "tandem_msgs::msg::dds_::SkeletonFused_");
+  EXPECT_STREQ(tandem_msgs_msg_dds__BodyCapsules__desc.m_typename,
+               "tandem_msgs::msg::dds_::BodyCapsules_");
+  EXPECT_STREQ(tandem_msgs_msg_dds__SimTick__desc.m_typename, "tandem_msgs::msg::dds_::SimTick_");
   // No key: ROS 2 topics are keyless (one instance).
   EXPECT_EQ(sensor_msgs_msg_dds__JointState__desc.m_nkeys, 0u);
 }
@@ -171,6 +174,98 @@ TEST(DdsWire, WrenchAndPoseRoundTripAndRefuseBadValues) {
   EXPECT_NEAR(pb.pose.orientation.angularDistance(p.pose.orientation), 0.0, 1e-12);
   pw.pose.orientation.w *= 2.0;  // not a unit quaternion
   EXPECT_EQ(decode(pw, pb), WireCheck::bad_quaternion);
+}
+
+// The capsules cross as the doubles they are (the lock-step run's equality rests on it), and
+// a capsule the barrier would use is refused when it is not finite.
+TEST(DdsWire, BodyCapsulesRoundTripExactlyAndRefuseBadValues) {
+  BodyCapsulesSample in;
+  in.stamp = 2.5;
+  for (int i = 0; i < model::kBodyParts; ++i) {
+    model::BodyCapsule& p = in.body.parts[static_cast<std::size_t>(i)];
+    const double k = 0.1 * (i + 1) / 3.0;  // not a short binary fraction
+    p.capsule = {Vec3(k, -k, 1.0 / 7.0), Vec3(2 * k, k / 3.0, 0.3), 0.05 + k / 11.0};
+    p.velocity_a = {k, 0.2, -0.3};
+    p.velocity_b = {-k, 1.0 / 3.0, 0.0};
+    p.acceleration_a = {0.0, k * k, 1e-9};
+    p.acceleration_b = {std::sqrt(2.0), 0.0, -k};
+    p.usable = i != 3;
+    p.age = i == 5 ? std::numeric_limits<double>::infinity() : k / 9.0;
+    p.radius_rate = i == 7 ? 1.6 : 0.0;
+    p.radius_acceleration = i == 7 ? 0.25 : 0.0;
+    p.guarded = i == 7;
+  }
+  in.body.parts[3].capsule.a = {NAN, NAN, NAN};  // an unusable part may hold anything
+  in.known = true;
+  in.guarded_parts = 1;
+  in.max_growth = 0.0123456789;
+  in.guard_tripped = false;
+  const std::string frame = "base_link";
+  const tandem_msgs_msg_dds__BodyCapsules_ w = encode(in, frame);
+  BodyCapsulesSample out;
+  ASSERT_EQ(decode(w, out), WireCheck::ok);
+  EXPECT_EQ(out.stamp, 2.5);
+  for (std::size_t i = 0; i < in.body.parts.size(); ++i) {
+    const model::BodyCapsule &a = in.body.parts[i], &b = out.body.parts[i];
+    if (i != 3) {
+      EXPECT_EQ(a.capsule.a, b.capsule.a) << i;
+    }
+    EXPECT_EQ(a.capsule.b, b.capsule.b) << i;
+    EXPECT_EQ(a.capsule.radius, b.capsule.radius) << i;
+    EXPECT_EQ(a.velocity_a, b.velocity_a) << i;
+    EXPECT_EQ(a.velocity_b, b.velocity_b) << i;
+    EXPECT_EQ(a.acceleration_a, b.acceleration_a) << i;
+    EXPECT_EQ(a.acceleration_b, b.acceleration_b) << i;
+    EXPECT_EQ(a.usable, b.usable) << i;
+    EXPECT_EQ(a.age, b.age) << i;
+    EXPECT_EQ(a.radius_rate, b.radius_rate) << i;
+    EXPECT_EQ(a.radius_acceleration, b.radius_acceleration) << i;
+    EXPECT_EQ(a.guarded, b.guarded) << i;
+  }
+  EXPECT_TRUE(out.known);
+  EXPECT_EQ(out.guarded_parts, 1);
+  EXPECT_EQ(out.max_growth, 0.0123456789);
+
+  tandem_msgs_msg_dds__BodyCapsules_ bad = w;
+  bad.velocity_b[0].y = NAN;  // a usable part's motion
+  EXPECT_EQ(decode(bad, out), WireCheck::not_finite);
+  bad = w;
+  bad.radius[1] = -0.01;
+  EXPECT_EQ(decode(bad, out), WireCheck::not_finite);
+  bad = w;
+  bad.age[2] = NAN;
+  EXPECT_EQ(decode(bad, out), WireCheck::not_finite);
+  bad = w;
+  bad.guarded_parts = model::kBodyParts + 1;
+  EXPECT_EQ(decode(bad, out), WireCheck::wrong_sizes);
+  bad = w;
+  bad.header.stamp.nanosec = 1'000'000'000u;
+  EXPECT_EQ(decode(bad, out), WireCheck::bad_stamp);
+}
+
+TEST(DdsWire, SimTickCarriesTheCellTimeItselfAndMustAgreeWithItsClock) {
+  SimTickSample in;
+  in.time = 1.0 + 1e-10;  // below the ns stamp: it alone would give 1.0
+  in.index = 300;
+  in.run = 2;
+  in.seed = 7;
+  in.true_radii = true;
+  const tandem_msgs_msg_dds__SimTick_ w = encode(in);
+  EXPECT_NE(from_ros_time(w.clock), in.time);
+  SimTickSample out;
+  ASSERT_EQ(decode(w, out), WireCheck::ok);
+  EXPECT_EQ(out.time, in.time);
+  EXPECT_EQ(out.index, 300);
+  EXPECT_EQ(out.run, 2u);
+  EXPECT_EQ(out.seed, 7);
+  EXPECT_TRUE(out.true_radii);
+  EXPECT_FALSE(out.end);
+  tandem_msgs_msg_dds__SimTick_ bad = w;
+  bad.time += 1e-5;  // clock and time disagree
+  EXPECT_EQ(decode(bad, out), WireCheck::bad_stamp);
+  bad = w;
+  bad.time = NAN;
+  EXPECT_EQ(decode(bad, out), WireCheck::not_finite);
 }
 
 }  // namespace dds_wire_test
