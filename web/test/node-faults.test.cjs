@@ -4,7 +4,8 @@
 // older than the fusion's camera timeout) and the robot's tip must be below 1 cm/s within the
 // fusion timeout + 0.2 s of the kill; a new tracking node (it picks up at the cell's clock)
 // makes the person known again and the path's progress rises again. About 8 s of wall time
-// (6 s of cell time paced to the wall clock), so ctest runs it alone (RUN_SERIAL).
+// (6 s of cell time paced to the wall clock), so ctest runs it alone (RUN_SERIAL). `tandem node
+// monitor` watches the run and must see the killed node's writers go and the new ones come.
 "use strict";
 const { test } = require("node:test");
 const assert = require("node:assert/strict");
@@ -56,6 +57,8 @@ test("kill -9 the tracking node: the robot stops within the fusion timeout + 0.2
   fs.mkdirSync(OUT, { recursive: true });
   const common = ["--domain", DOMAIN, "--lease", "0.3", "--wait", "20"];
   const t0 = Date.now();
+  // The monitor node watches the whole run: one JSON line per second.
+  const monitor = start(["node", "monitor", "--domain", DOMAIN, "--seconds", "30", "--json"]);
   let tracking = start(["node", "tracking", SCENARIO, ...common]);
   const control = start(["node", "control", SCENARIO, ...common, "--json", "--out", OUT]);
   try {
@@ -69,10 +72,12 @@ test("kill -9 the tracking node: the robot stops within the fusion timeout + 0.2
     tracking = start(["node", "tracking", SCENARIO, ...common]);
     await control.done;
     tracking.proc.kill("SIGTERM"); // it would exit 2 s after the clock stops; no need to wait
+    monitor.proc.kill("SIGTERM");
     await tracking.done;
+    await monitor.done;
     console.log(`wall: ${(Date.now() - t0) / 1e3} s in all, ${(Date.now() - started) / 1e3} s from the run's start`);
   } finally {
-    for (const p of [tracking, control]) if (p.code === null) p.proc.kill("SIGKILL");
+    for (const p of [tracking, control, monitor]) if (p.code === null) p.proc.kill("SIGKILL");
   }
   assert.ok(control.code === 0 || control.code === 1, `control node exited ${control.code}: ${control.stderr}`);
   const result = JSON.parse(control.stdout);
@@ -110,6 +115,13 @@ test("kill -9 the tracking node: the robot stops within the fusion timeout + 0.2
   const last = trace[trace.length - 1];
   assert.ok(last.cycles > cyclesAt(back.t) + 0.01,
             `progress ${cyclesAt(back.t).toFixed(3)} at ${back.t.toFixed(3)} s, ${last.cycles.toFixed(3)} at the end`);
+  // The monitor saw the streams, the killed node's writers drop out and the new one's come.
+  const status = monitor.stdout.trim().split("\n").filter((l) => l).map((l) => JSON.parse(l));
+  assert.ok(Math.max(...status.map((x) => x.capsules_per_s)) > 50, monitor.stdout);
+  const gone = status.findIndex((x) => x.cell_time_s !== null && x.capsules_writers_alive === 0);
+  assert.ok(gone >= 0, `the monitor never saw the tracking node's writers gone:\n${monitor.stdout}`);
+  assert.ok(status.slice(gone).some((x) => x.capsules_writers_alive === 1), monitor.stdout);
+  console.log(status.map((x) => `monitor ${x.wall_s.toFixed(1)} s: cell ${x.cell_time_s} capsules ${x.capsules_per_s}/s alive ${x.capsules_writers_alive} known ${x.person_known}`).join("\n"));
   console.log(`killed ~${killed.toFixed(3)} s (cell), lost at ${lost.t.toFixed(3)} s (writers alive: ${lost.writers_alive}; ` +
               `liveliness lost ${result.node.liveliness_lost}), ` +
               `tip below 1 cm/s from ${stoppedAt === null ? "never" : stoppedAt.toFixed(3)} s ` +

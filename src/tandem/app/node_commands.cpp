@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tandem/app/control_node.hpp"
+#include "tandem/app/monitor_node.hpp"
 #include "tandem/app/tracking_node.hpp"
 
 namespace tandem::app {
@@ -16,6 +17,8 @@ struct NodeCli {
   CLI::App* node = nullptr;
   CLI::App* tracking = nullptr;
   CLI::App* control = nullptr;
+  CLI::App* monitor = nullptr;
+  MonitorOptions monitor_options;
   std::string scenario;
   std::optional<int> seed;
   std::optional<double> duration;
@@ -105,12 +108,23 @@ void add_node_commands(CLI::App& cli) {
                         "real-time mode: Hz of cell time of rt/clock and the state topics")
       ->capture_default_str();
   c.control->add_flag("--json", c.json, "print one JSON object with the metrics on stdout");
+  c.monitor = c.node->add_subcommand(
+      "monitor",
+      "watch a running cell: one status line per second (cell time, stream rates, the person,\n"
+      "the writers alive)");
+  c.monitor->add_option("--seconds", c.monitor_options.seconds, "how long to watch, s")
+      ->capture_default_str();
+  c.monitor->add_flag("--json", c.monitor_options.json, "one JSON object per line");
+  c.monitor->add_option("--domain", c.options.domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)")
+      ->check(CLI::Range(0, 232));
+  c.monitor->add_option("--dds-config", c.options.config, "Cyclone DDS XML configuration");
 }
 
 std::optional<int> run_node_command() {
   NodeCli& c = node_cli();
   if (c.node == nullptr || !*c.node) return std::nullopt;
   if (*c.tracking) return run_tracking(c);
+  if (*c.monitor) return run_monitor_node(c.options, c.monitor_options, std::cout);
   return run_control(c);
 }
 
