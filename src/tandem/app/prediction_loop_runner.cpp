@@ -231,8 +231,12 @@ struct ConfigSummary {
   int reaches = 0, toward = 0, toward_entered = 0, toward_late = 0, elsewhere = 0,
       elsewhere_paused = 0;
   double wall_s = 0.0;
+  /// Over the reaches toward the robot that did come within D_s: a reach that never came that
+  /// close says nothing about stopping (the barriers or the person kept it out).
   double toward_stopped_share() const {
-    return toward > 0 ? static_cast<double>(toward - toward_late) / toward : NAN;
+    return toward_entered > 0
+               ? static_cast<double>(toward_entered - toward_late) / toward_entered
+               : NAN;
   }
   double elsewhere_free_share() const {
     return elsewhere > 0 ? static_cast<double>(elsewhere - elsewhere_paused) / elsewhere : NAN;
@@ -454,13 +458,15 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
   for (const auto& m : summaries) {
     const std::string n = key(m.config), c = m.config;
     r.metrics.push_back({n + "_min_clearance_mm",
-                         c + ": smallest robot-person clearance, capsules (all runs)",
+                         c + ": smallest robot-person surface distance of the true capsules "
+                             "(absolute, not relative to D_s; negative: overlap; all runs)",
                          1e3 * m.min_clearance, "mm"});
     r.metrics.push_back({n + "_min_clearance_mujoco_mm",
-                         c + ": smallest robot/tool-person distance by MuJoCo (all runs)",
+                         c + ": smallest robot/tool-person geom distance by MuJoCo (absolute; "
+                             "all runs)",
                          1e3 * m.min_clearance_mujoco, "mm"});
     r.metrics.push_back({n + "_min_hand_clearance_mm",
-                         c + ": smallest clearance to the hand and forearm",
+                         c + ": smallest surface distance to the hand and forearm (absolute)",
                          1e3 * m.min_hand_clearance, "mm"});
     r.metrics.push_back(
         {n + "_time_below_ds_s", c + ": time below D_s per run, mean", m.time_below_ds, "s"});
@@ -480,11 +486,15 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
                          static_cast<double>(m.toward), ""});
     r.metrics.push_back({n + "_toward_within_ds", c + ": of those, the hand came within D_s",
                          static_cast<double>(m.toward_entered), ""});
+    r.metrics.push_back({n + "_toward_never_within_ds",
+                         c + ": of those, the hand never came within D_s (not judged)",
+                         static_cast<double>(m.toward - m.toward_entered), ""});
     r.metrics.push_back({n + "_toward_late", c + ": of those, the tip still above 1 cm/s then",
                          static_cast<double>(m.toward_late), ""});
-    r.metrics.push_back({n + "_toward_stopped_share",
-                         c + ": reaches toward the robot with the tip stopped in time",
-                         m.toward_stopped_share(), ""});
+    r.metrics.push_back(
+        {n + "_toward_stopped_share",
+         c + ": of the reaches toward the robot that came within D_s, the tip below 1 cm/s then",
+         m.toward_stopped_share(), ""});
     r.metrics.push_back({n + "_elsewhere_free_share", c + ": reaches elsewhere without a pause",
                          m.elsewhere_free_share(), ""});
   }
@@ -514,11 +524,12 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
                         1e3 * st.min_clearance));
   for (const auto& m : summaries) {
     if (m.config == "cbf") continue;
-    if (m.toward > 0 && m.toward_stopped_share() < 0.9)
+    if (m.toward_entered > 0 && m.toward_stopped_share() < 0.9)
       r.failed_checks.push_back(fmt::format(
-          "{}: {} of {} reaches toward the robot ({}) saw the tip stopped before the hand was "
-          "within D_s, below 90 %",
-          m.config, m.toward - m.toward_late, m.toward, pct(m.toward_stopped_share())));
+          "{}: {} of the {} reaches toward the robot that came within D_s ({}) saw the tip "
+          "stopped by then, below 90 % ({} never came within D_s)",
+          m.config, m.toward_entered - m.toward_late, m.toward_entered,
+          pct(m.toward_stopped_share()), m.toward - m.toward_entered));
     if (m.elsewhere > 0 && m.elsewhere_free_share() < 0.9)
       r.failed_checks.push_back(fmt::format(
           "{}: {} of {} reaches elsewhere ({}) without a pause, below 90 %", m.config,
@@ -637,31 +648,37 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
                            : fmt::format("{} of {}", st.elsewhere_paused, st.elsewhere),
         st.wall_s);
   std::string split =
-      fmt::format("{:<15} {:>9} {:>9} {:>10} {:>8} {:>8} {:>12} {:>12}\n", "config", "set",
-                  "min [mm]", "MuJoCo[mm]", "infeas", "cycles", "stopped", "else free");
+      fmt::format("{:<15} {:>9} {:>9} {:>10} {:>8} {:>8} {:>12} {:>16} {:>12}\n", "config", "set",
+                  "min [mm]", "MuJoCo[mm]", "infeas", "cycles", "stopped", "within/never Ds",
+                  "else free");
   for (const auto& c : pl.configurations)
     for (int which : {1, 2}) {
       const ConfigSummary m = summarise(c, stats, which);
       if (m.runs == 0) continue;
-      split += fmt::format("{:<15} {:>9} {:>9.1f} {:>10.1f} {:>8} {:>8.2f} {:>12} {:>12}\n", c,
-                           which == 1 ? "tuned" : "held-out", 1e3 * m.min_clearance,
-                           1e3 * m.min_clearance_mujoco, m.infeasible, m.cycles,
-                           pct(m.toward_stopped_share()),
-                           c == "cbf" ? std::string("-") : pct(m.elsewhere_free_share()));
+      split += fmt::format(
+          "{:<15} {:>9} {:>9.1f} {:>10.1f} {:>8} {:>8.2f} {:>12} {:>16} {:>12}\n", c,
+          which == 1 ? "tuned" : "held-out", 1e3 * m.min_clearance, 1e3 * m.min_clearance_mujoco,
+          m.infeasible, m.cycles, pct(m.toward_stopped_share()),
+          fmt::format("{}/{}", m.toward_entered, m.toward - m.toward_entered),
+          c == "cbf" ? std::string("-") : pct(m.elsewhere_free_share()));
     }
   write_run_report(
       r,
       s.description +
           fmt::format("\n\n{} configurations x {} people (seeds {}..{}; tuned on the first {}, "
-                      "the others held out), {:g} s each, D_s = {:.0f} mm.",
+                      "the others held out), {:g} s each, D_s = {:.0f} mm. Clearances are "
+                      "absolute surface distances (true robot capsules against the true "
+                      "person's capsules; MuJoCo: its geoms), not relative to D_s; the "
+                      "acceptance asks for at least D_s - 10 mm.",
                       pl.configurations.size(), pl.people, s.cell.seed, s.cell.seed + pl.people - 1,
                       pl.tuned_people, s.duration, 1e3 * ds),
       "Files: runs.csv (one row per configuration and person), reaches.csv (one row per reach), "
       "decisions.csv (one row per Alg. 2 decision or pause), "
       "trace-<config>.csv (first person, 50 Hz), config.yaml, summary.json.",
       {{"Per configuration and person", table, {}},
-       {"Tuned vs held-out people (stopped: reaches toward the robot whose tip was below 1 cm/s "
-        "when the hand came within D_s, or which never came within it)",
+       {"Tuned vs held-out people (stopped: of the reaches toward the robot whose hand came "
+        "within D_s, the share with the tip below 1 cm/s by then; within/never: how many came "
+        "within D_s and how many never did, the latter not judged)",
         split,
         {}},
        {"Plots (first person)", "", images}});
