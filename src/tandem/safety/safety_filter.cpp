@@ -91,6 +91,8 @@ SafetyFilter::SafetyFilter(const SafetyFilterParams& p, const model::Kinematics&
   alpha_ = capped_joint_limits(robot.acceleration_limits(), p_.max_joint_acceleration);
   beta_ = capped_joint_limits(robot.velocity_limits(), p_.max_joint_velocity);
   a_stop_ = capped_joint_limits(robot.acceleration_limits(), p_.stop_deceleration);
+  lower_ = robot.lower_limits();
+  upper_ = robot.upper_limits();
   H_.setZero(dof_, dof_);
   C_.setZero(max_rows_, dof_);
   g_.setZero(dof_);
@@ -126,6 +128,13 @@ void SafetyFilter::command(const JointVec& q, const JointVec& qd, const JointVec
   out.qdd = qdd;
   out.qd_cmd = qd + qdd * dt;
   out.q_cmd = q + qd * dt + 0.5 * qdd * dt * dt;
+  // The fallback and the stop do not see the range: never command past it (the robot would
+  // stop there and the filter's model of it would no longer hold).
+  for (int j = 0; j < dof_; ++j)
+    if (lower_[j] < upper_[j] && (out.q_cmd[j] > upper_[j] || out.q_cmd[j] < lower_[j])) {
+      out.q_cmd[j] = std::clamp(out.q_cmd[j], lower_[j], upper_[j]);
+      out.qd_cmd[j] = 0.0;
+    }
   if (!out.q_cmd.allFinite() || !out.qd_cmd.allFinite()) {
     // Cannot happen with finite inputs; never let a NaN out: hold the last command.
     out.qdd.setZero(dof_);
@@ -253,6 +262,15 @@ Status SafetyFilter::update(const SafetyFilterInput& in, SafetyFilterOutput& out
   for (int j = 0; j < dof_; ++j) {
     double lo = std::max(-alpha_[j], (-beta_[j] - qd[j]) / dt);
     double hi = std::min(alpha_[j], (beta_[j] - qd[j]) / dt);
+    if (lower_[j] < upper_[j]) {
+      // The joint's range: the velocity towards a limit stays below what braking at α_j / 2
+      // stops before it. Without this the command state ran past a limit the robot stops at
+      // (wrist 1 of the UR5 at 2π, docs/prediction-closed-loop.md), and every barrier row was
+      // then computed for an arm that was not there.
+      const double a = 0.5 * alpha_[j];
+      hi = std::min(hi, (std::sqrt(2.0 * a * std::max(0.0, upper_[j] - q[j])) - qd[j]) / dt);
+      lo = std::max(lo, (-std::sqrt(2.0 * a * std::max(0.0, q[j] - lower_[j])) - qd[j]) / dt);
+    }
     if (lo > hi) {  // |q̇_j| > β_j already: decelerate by at least α_j / 2
       if (qd[j] > 0.0) {
         lo = -alpha_[j];

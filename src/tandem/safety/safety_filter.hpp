@@ -6,6 +6,7 @@
 ///   min_q̈  ‖W^½ (ẍ_des − J̇ q̇ − J q̈)‖² + λ ‖q̈ − q̈₀‖²,   q̈₀ = −k_null (I − J⁺J) q̇
 ///   s.t.   S_i q̈ ≤ γ/B_i − b_B,i − R_i q̇      (every barrier row, eq. 6.14)
 ///          |q̈_j| ≤ α_j,   |q̇_j + q̈_j Δt| ≤ β_j
+///          −√(2 (α_j/2)(q_j − q_min,j)) ≤ q̇_j + q̈_j Δt ≤ √(2 (α_j/2)(q_max,j − q_j))
 ///
 /// J, J̇q̇ are the tip's, over its 3 position rows (default) or all 6 (W = diag(1, 1, 1, w², w²,
 /// w²), w = orientation_weight). With 6 joints and 3 rows JᵀJ is singular (thesis-notes): the
@@ -18,6 +19,9 @@
 /// α_j = min(α, robot acceleration limit_j), β_j = min(β, robot velocity limit_j): table 6.1's
 /// β = 8 rad/s is above the UR5's 3.14 rad/s, so the robot's own limit binds. If |q̇_j| > β_j
 /// already (a bad start), its velocity row is replaced by a deceleration of at least α_j/2.
+/// The range rows (the robot description's joint limits, when given) keep each joint able to
+/// brake at α_j/2 before its limit; the command is clamped to the range as a last guard (the
+/// fallback and the stop do not see it).
 ///
 /// Each update gives q̈ and the command of a position-controlled arm, integrated over Δt:
 /// q̇_cmd = q̇ + q̈ Δt, q_cmd = q + q̇ Δt + ½ q̈ Δt². Modes:
@@ -202,6 +206,7 @@ class SafetyFilter {
   Eigen::MatrixXd H_, C_;
   Eigen::VectorXd g_, d_, x_;
   JointVec alpha_, beta_, a_stop_;
+  JointVec lower_, upper_;  ///< the robot's joint range (rad; equal: none given)
   JointVec last_q_, last_qd_;
   double fallback_factor_;
   int consecutive_infeasible_ = 0;

@@ -605,6 +605,44 @@ TEST_F(SafetyFilterTest, ResetFromAMovingStateBrakesFromItsVelocity) {
   EXPECT_THROW(moving.reset(robot_.home, JointVec::Zero(5)), ConfigError);
 }
 
+// A joint turning fast towards its limit (wrist 1 at 3 rad/s, 0.3 rad from the UR5's 2π): the
+// filter brakes it within its range, and only because of the range (the same robot without it
+// runs past the limit; the simulated arm would stop there, its command state would not).
+TEST_F(SafetyFilterTest, AJointTurningTowardsItsLimitBrakesWithinItsRange) {
+  SafetyFilterParams p;
+  p.max_joint_acceleration = 15.0;
+  const model::HumanBody far = far_person();
+  const double upper = robot_.joints[3].limits.upper;
+  ASSERT_GT(upper, 6.0);
+  auto run = [&](const model::Kinematics& kin) {
+    SafetyFilter f(p, kin);
+    JointVec q = robot_.home, qd = JointVec::Zero(6);
+    q[3] = upper - 0.3;
+    qd[3] = 3.0;
+    f.reset(q, qd);
+    double q_max = q[3];
+    SafetyFilterInput in;
+    in.human = &far;
+    SafetyFilterOutput out;
+    for (int i = 0; i < 500; ++i) {
+      in.q = q;
+      in.qd = qd;
+      f.update(in, out);
+      q = out.q_cmd;
+      qd = out.qd_cmd;
+      q_max = std::max(q_max, q[3]);
+    }
+    return q_max;
+  };
+  const double with_range = run(kin_);
+  EXPECT_LE(with_range, upper);
+  EXPECT_GT(with_range, upper - 0.05);  // it brakes late enough to use the range
+  model::RobotDescription free = robot_;
+  free.joints[3].limits.lower = free.joints[3].limits.upper = 0.0;
+  const model::Kinematics kin_free(free);
+  EXPECT_GT(run(kin_free), upper + 0.05);
+}
+
 TEST_F(SafetyFilterTest, UpdateDoesNotAllocateInAnyMode) {
   SafetyFilterParams p;
   p.task_rows = 6;
