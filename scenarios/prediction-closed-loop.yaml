@@ -38,4 +38,12 @@ prediction_loop:
       - [0.74, -0.18, 0.05]   # in front of the person, 0.3 m from the path
       - [0.84, 0.58, 0.05]    # to the person's right
   prediction:
-    intention: {observed_points: 10, predicted_points: 10}
+    # Chosen on people 1-3 (docs/prediction-closed-loop.md): the receding and home rules act on
+    # "approaching" decisions too (here an approach pauses the robot; most false pauses were the
+    # hand's way home matched to some point of the robot's future path), and the fit's t_f at most
+    # 1.6 s after the onset (every reach takes 0.5-1.5 s; up to 3 s the fit found a far point of
+    # the path). People 1-3, cbf+prediction / prediction: reaches elsewhere paused 23/118 and
+    # 22/117 before, 9/117 and 8/117 after; reaches toward the robot paused 40/65 and 40/64
+    # before, 42/65 and 42/64 after.
+    intention: {observed_points: 10, predicted_points: 10, rules_on_approach: true,
+                fit: {max_duration: 1.6}}

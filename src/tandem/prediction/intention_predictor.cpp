@@ -287,9 +287,14 @@ void IntentionPredictor::decide(PredictionOutput& out) noexcept {
   out.receding = (fit_x_[end] - robot_.position(fit_t_[end])).norm() - out.start_distance;
   out.receded = out.homed = false;
   out.home_rms = 0.0;
+  // rules_on_approach: an "approaching the robot" decision goes through the receding and home
+  // rules too (a cell that pauses for it must not pause for a hand leaving the tool or going
+  // home near the robot's future path).
+  const bool approach = last_fit_.status != Status::invalid_input &&
+                        last_fit_.rms < p_.approach_threshold;
   if (last_fit_.status == Status::invalid_input)
     out.intention = Intention::none;
-  else if (last_fit_.rms < p_.approach_threshold)
+  else if (approach && !p_.rules_on_approach)
     out.intention = Intention::approaching_robot;
   else if (last_fit_.rms > p_.ignore_threshold)
     out.intention = Intention::ignore;
@@ -298,7 +303,7 @@ void IntentionPredictor::decide(PredictionOutput& out) noexcept {
     out.intention = Intention::ignore;
     out.receded = true;
   } else {
-    out.intention = Intention::other_object;
+    out.intention = approach ? Intention::approaching_robot : Intention::other_object;
     Vec3 home = Vec3::Zero();
     if (p_.home_rule && rest_places_.home(home) &&
         (fit_xi_ - home).norm() > p_.rest_places.radius) {

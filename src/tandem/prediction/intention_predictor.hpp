@@ -75,6 +75,9 @@ struct IntentionParams {
   /// m, and home at least this far from the tool at the fit's t_f (a home by the tool is no
   /// way out of the robot's path)
   double home_clearance = 0.20;
+  /// Not in the thesis: the receding and home rules also turn "approaching the robot" into
+  /// "ignore" (for a cell that pauses on an approach, docs/prediction-closed-loop.md).
+  bool rules_on_approach = false;
   RestPlaceParams rest_places;
   SegmentationParams segmentation;
   MinJerkFitParams fit;
@@ -95,6 +98,7 @@ struct IntentionParams {
     v("home_rule", home_rule);
     v("home_threshold", home_threshold, Range::positive(), "m");
     v("home_clearance", home_clearance, Range::non_negative(), "m");
+    v("rules_on_approach", rules_on_approach);
     v.section("rest_places", rest_places);
     v.section("segmentation", segmentation);
     v.section("fit", fit);

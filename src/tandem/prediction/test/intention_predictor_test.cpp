@@ -254,6 +254,31 @@ TEST(IntentionPredictor, HomeRuleLetsTheRobotGoOnForAMoveBackHome) {
   EXPECT_EQ(with[5], Intention::other_object);  // a → b: still pauses
 }
 
+// rules_on_approach: the home rule acts on "approaching the robot" decisions too. A loose
+// approach threshold makes every move of the tour an approach; with the option the moves back
+// home that the rule knows (6 and 8, as above) become ignore, the others stay approaches.
+TEST(IntentionPredictor, RulesOnApproachLetAMoveBackHomeGoOn) {
+  EllipsePath robot(EllipsePathParams{});
+  const Vec3 home(1.05, 0.25, 0.05), a(0.95, -0.35, 0.08), b(0.30, 0.50, 0.15);
+  const Stream s = tour(home, {a, home, b, home, a, b, home, a, home}, 1.0, 1.0);
+  std::vector<Intention> got[2];
+  for (const bool on : {false, true}) {
+    IntentionParams p = no_network();
+    p.approach_threshold = 5.0;
+    p.ignore_threshold = 6.0;
+    p.rules_on_approach = on;
+    IntentionPredictor pred(p, robot, nullptr);
+    for (const auto& o : run(pred, s).decisions) got[on ? 1 : 0].push_back(o.intention);
+  }
+  ASSERT_EQ(got[0].size(), 9u);
+  ASSERT_EQ(got[1].size(), 9u);
+  for (std::size_t i = 0; i < 9; ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(got[0][i], Intention::approaching_robot);
+    EXPECT_EQ(got[1][i], i == 6 || i == 8 ? Intention::ignore : Intention::approaching_robot);
+  }
+}
+
 // A home by the robot's path is no way out of it: with a clearance larger than home's distance
 // from the tool (0.4–0.8 m here) a move there is left to the thesis's rule.
 TEST(IntentionPredictor, HomeRuleNeedsAHomeClearOfTheTool) {
