@@ -372,9 +372,13 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
   std::vector<double> demo_t;
   std::vector<Pose> demo_x;
   const auto m = static_cast<int>(std::lround(c.path.duration * c.path.demo_rate));
-  for (int k = 0; k <= m; ++k) {
-    demo_t.push_back(c.path.duration * k / m);
-    demo_x.push_back(demo_pose(c.path, X_home, demo_t.back()));
+  if (!c.demo_times.empty()) {
+    demo_t = c.demo_times, demo_x = c.demo_poses;
+  } else {
+    for (int k = 0; k <= m; ++k) {
+      demo_t.push_back(c.path.duration * k / m);
+      demo_x.push_back(demo_pose(c.path, X_home, demo_t.back()));
+    }
   }
   motion::DmpParams dp = c.segmentation.dmp;
   dp.basis_count = basis_for(c.segmentation, c.path.duration);

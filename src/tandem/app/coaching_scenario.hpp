@@ -121,6 +121,11 @@ struct CoachingScenario {
   motion::SegmentationParams segmentation;
   CoachingReplanParams replan;
   CoachingObstacleParams obstacle;
+  /// Set by a caller instead of path's curve (cell_assembly: the walk-through's taught path),
+  /// not read from a file: the demonstration's times (s, from 0; path.duration its last) and
+  /// TCP poses (world). Empty: the curve of `path`.
+  std::vector<double> demo_times;
+  std::vector<Pose> demo_poses;
 
   CoachingScenario() {
     // The hand pushes at the handle: translation only; the orientation follows the taught one.

@@ -24,6 +24,8 @@ class LivePersonStage final : public PersonStage {
   void update(runtime::Cycle& c) noexcept override;
 
   const sim::LivePerson& person() const noexcept { return person_; }
+  /// The cell's task dispatch feeds the person its script (cell_production_stage.hpp).
+  sim::LivePerson& person() noexcept { return person_; }
   const sim::HumanSource& source() const noexcept override { return person_; }
   /// Joints with velocities and accelerations by finite differences over the period.
   const sim::HumanState& state() const noexcept override { return state_; }

@@ -15,6 +15,7 @@
 #include "tandem/app/prediction_stage.hpp"
 #include "tandem/app/run_folder.hpp"
 #include "tandem/app/run_output.hpp"
+#include "tandem/app/safety_cell.hpp"
 #include "tandem/app/safety_stage.hpp"
 #include "tandem/app/safety_tracking_stage.hpp"
 #include "tandem/app/sim_run.hpp"
@@ -274,37 +275,15 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
   const SafetyScenario& sc = s.safety;
   const PredictionLoopScenario& pl = s.prediction_loop;
   const model::RobotDescription& robot = s.robot_description;
-  const Pose X_flange_tcp =
-      robot.flange_to_tool_mount() * (s.tool_description ? s.tool_description->tcp : Pose());
-  const model::Kinematics kin(robot, X_flange_tcp);
-  std::vector<safety::RobotCapsuleSpec> tool;
-  if (s.tool_description)
-    for (const auto& c :
-         model::covering_capsules(*s.tool_description, robot.flange * robot.flange_to_tool_mount()))
-      tool.push_back({kin.dof() - 1, c});
-  const model::HumanModel human = model::load_human(model::find_human_file(sc.human));
-  model::HumanModel seen_human = human;
-  for (double& r : seen_human.radius) r += sc.tracking_margin;
-  model::HumanModel seen_human_one_camera = human;
-  for (double& r : seen_human_one_camera.radius)
-    r += std::max(sc.tracking_margin, sc.single_camera_margin);
+  const SafetyCell sc_cell(s);
+  const model::Kinematics& kin = sc_cell.kin;
+  const std::vector<safety::RobotCapsuleSpec>& tool = sc_cell.tool;
+  const model::HumanModel& human = sc_cell.human;
+  const model::HumanModel& seen_human = sc_cell.seen;
+  const model::HumanModel& seen_human_one_camera = sc_cell.seen_one_camera;
   const PickPlacePath path(sc.path);
-  // The start of the safety scenarios: above the pick point, the home orientation turned to it.
-  const Pose X_home = kin.fk(robot.home);
-  const double turn = std::atan2(path.start().y(), path.start().x()) -
-                      std::atan2(X_home.position.y(), X_home.position.x());
-  JointVec q_seed = robot.home;
-  q_seed[0] += std::remainder(turn, 2.0 * M_PI);
-  const Pose X_start{
-      path.start(),
-      (Eigen::AngleAxisd(std::remainder(turn, 2.0 * M_PI), Vec3::UnitZ()) * X_home.orientation)
-          .normalized()};
-  const model::IkResult ik = kin.ik(X_start, q_seed);
-  if (ik.status != Status::ok)
-    throw ConfigError(s.source_file.string(), "safety.path.pick",
-                      fmt::format("[{:.3f}, {:.3f}, {:.3f}]", sc.path.pick.x(), sc.path.pick.y(),
-                                  sc.path.pick.z()),
-                      "a pick point (plus lift) the robot reaches with its home orientation");
+  const Pose& X_start = sc_cell.X_start;
+  const JointVec& q_start = sc_cell.q_start;
   const std::vector<Vec3> nominal = path.sample(0.01);
   PolylineDistance path_distance(nominal);  // stateful: it remembers the last segment
   const double ds = sc.filter.barriers.barrier.safety_distance;
@@ -340,7 +319,7 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
       sim::CellParams cp = s.cell;
       cp.seed = seed;
       sim::Cell cell(robot, s.tool_description, cp);
-      cell.reset(ik.q);
+      cell.reset(q_start);
       const double period = sc.filter.period;
       runtime::SimRig rig(cell, period);
       sim::LivePersonParams lp = pl.person;
@@ -350,7 +329,7 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
       SafetyTrackingStage tracking(sc, seed, seen_human, seen_human_one_camera, human, false,
                                    person, tracked);
       PickPlaceSource source(sc.path, X_start.orientation, period);
-      SafetyStage safety(sc, method, kin, tool, source, tracked, person.body(), ik.q);
+      SafetyStage safety(sc, method, kin, tool, source, tracked, person.body(), q_start);
       std::optional<PredictionStage> pred;
       if (with_prediction)
         pred.emplace(pl.prediction, source, safety, person.person().hand_joint(),
@@ -362,7 +341,7 @@ RunResult run_prediction_loop(const Scenario& s, const RunOptions& o) {
       rig.add(o.stages_before).add(person).add(tracking).add(source).add(safety);
       if (pred) rig.add(*pred);
       rig.add(governor).add(truth).add(o.stages_after);
-      run_with_progress(rig, ik.q, fmt::format("{} {} person {}", s.name, config, seed), o.progress,
+      run_with_progress(rig, q_start, fmt::format("{} {} person {}", s.name, config, seed), o.progress,
                         s.duration, std::lround(s.duration / cell.physics_dt()));
 
       LoopStats st;

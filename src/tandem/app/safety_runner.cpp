@@ -19,6 +19,7 @@
 #include "tandem/app/run_log.hpp"
 #include "tandem/app/run_output.hpp"
 #include "tandem/app/safety_person_stage.hpp"
+#include "tandem/app/safety_cell.hpp"
 #include "tandem/app/safety_stage.hpp"
 #include "tandem/app/safety_tracking_stage.hpp"
 #include "tandem/app/scene_log.hpp"
@@ -517,40 +518,16 @@ std::pair<std::uint64_t, double> write_safety_log(const std::filesystem::path& f
 RunResult run_safety(const Scenario& s, const RunOptions& o) {
   const SafetyScenario& sc = s.safety;
   const model::RobotDescription& robot = s.robot_description;
-  const Pose X_flange_tcp =
-      robot.flange_to_tool_mount() * (s.tool_description ? s.tool_description->tcp : Pose());
-  const model::Kinematics kin(robot, X_flange_tcp);
-  // The tool's shapes as capsules on the last link, for the barrier and the capsule figure
-  // (MuJoCo's figure uses the shapes themselves).
-  std::vector<safety::RobotCapsuleSpec> tool;
-  if (s.tool_description)
-    for (const auto& c :
-         model::covering_capsules(*s.tool_description, robot.flange * robot.flange_to_tool_mount()))
-      tool.push_back({kin.dof() - 1, c});
-  const model::HumanModel human = model::load_human(model::find_human_file(sc.human));
-  model::HumanModel seen_human = human;  // what the safety layer assumes: radii + tracking margin
-  for (double& r : seen_human.radius) r += sc.perfect_tracking ? 0.0 : sc.tracking_margin;
-  model::HumanModel seen_human_one_camera = human;
-  for (double& r : seen_human_one_camera.radius)
-    r += sc.perfect_tracking ? 0.0 : std::max(sc.tracking_margin, sc.single_camera_margin);
+  const SafetyCell sc_cell(s);
+  const model::Kinematics& kin = sc_cell.kin;
+  const std::vector<safety::RobotCapsuleSpec>& tool = sc_cell.tool;
+  const model::HumanModel& human = sc_cell.human;
+  const model::HumanModel& seen_human = sc_cell.seen;
+  const model::HumanModel& seen_human_one_camera = sc_cell.seen_one_camera;
   const PickPlacePath path(sc.path);
-  // Start above the pick point with the home orientation turned about the base's z axis
-  // towards it (a gripper pointing down for the UR5), from the home posture turned likewise.
-  const Pose X_home = kin.fk(robot.home);
-  const double turn = std::atan2(path.start().y(), path.start().x()) -
-                      std::atan2(X_home.position.y(), X_home.position.x());
-  JointVec q_seed = robot.home;
-  q_seed[0] += std::remainder(turn, 2.0 * M_PI);
-  const Pose X_start{
-      path.start(),
-      (Eigen::AngleAxisd(std::remainder(turn, 2.0 * M_PI), Vec3::UnitZ()) * X_home.orientation)
-          .normalized()};
-  const model::IkResult ik = kin.ik(X_start, q_seed);
-  if (ik.status != Status::ok)
-    throw ConfigError(s.source_file.string(), "safety.path.pick",
-                      fmt::format("[{:.3f}, {:.3f}, {:.3f}]", sc.path.pick.x(), sc.path.pick.y(),
-                                  sc.path.pick.z()),
-                      "a pick point (plus lift) the robot reaches with its home orientation");
+  const Pose& X_start = sc_cell.X_start;
+  const Pose& X_flange_tcp = sc_cell.kin.tip();
+  const JointVec& q_start = sc_cell.q_start;
   const std::vector<Vec3> nominal = path.sample(0.01);
 
   std::vector<RunStats> stats;
@@ -566,7 +543,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       sim::CellParams cp = s.cell;
       cp.seed = seed;
       sim::Cell cell(robot, s.tool_description, cp);
-      cell.reset(ik.q);
+      cell.reset(q_start);
       // Wiring, in the order of one period: the person (simulated), tracking, the reference,
       // the safety layer, the path rate, the ground truth.
       const double period = sc.filter.period;
@@ -578,7 +555,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       SafetyTrackingStage tracking(sc, seed, seen_human, seen_human_one_camera, human,
                                    method == SafetyMethod::ssm, person, tracked);
       PickPlaceSource source(sc.path, X_start.orientation, period);
-      SafetyStage safety(sc, method, kin, tool, source, tracked, person.body(), ik.q);
+      SafetyStage safety(sc, method, kin, tool, source, tracked, person.body(), q_start);
       PathRateGovernor governor(source, safety, sc.governor_start, sc.governor_stop);
       SafetyTruth truth(sc, name, seed, kin, tool, human, cell.mjcf(), s.duration, rig.probe,
                         person, source, safety);
@@ -597,7 +574,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
         tap.emplace(*o.live, truth.trace(), truth.scene(), robot, X_flange_tcp, tool, human,
                     nominal, sc.filter.barriers.barrier.safety_distance);
       const runtime::SimRunStats run_stats = run_with_progress(
-          rig, ik.q, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
+          rig, q_start, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
           std::lround(s.duration / cell.physics_dt()), {}, 200, live ? o.live_pace : 0.0,
           live ? o.live_lateness : nullptr);
       if (live && o.live_overruns) *o.live_overruns = run_stats.overruns;

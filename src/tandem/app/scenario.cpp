@@ -1,5 +1,9 @@
 #include "tandem/app/scenario.hpp"
 
+#include <memory>
+
+#include <fmt/format.h>
+
 #include "tandem/model/data_paths.hpp"
 
 namespace tandem::app {
@@ -18,6 +22,59 @@ YAML::Node profile_to_yaml(const sim::PiecewiseLinear& p) {
 }
 }  // namespace
 
+namespace {
+
+std::filesystem::path beside(const std::filesystem::path& scenario, const std::string& file) {
+  std::filesystem::path f = file;
+  return f.is_relative() ? scenario.parent_path() / f : f;
+}
+
+/// The cell's parts (cell_assembly_scenario.hpp): the task model, its one person and one robot
+/// (the scenario's robot), the scripts, and the teaching and correction scenarios on that robot.
+void load_cell_assembly_parts(const ConfigNode& root, const std::filesystem::path& path, Scenario& s) {
+  CellAssemblyScenario& ca = s.cell_assembly;
+  const ConfigNode node = root.at("cell_assembly");
+  std::error_code no;
+  const std::filesystem::path tasks = beside(path, ca.tasks);
+  if (!std::filesystem::exists(tasks, no))
+    node.fail("tasks", ca.tasks, "an existing task model file (relative to the scenario's folder)");
+  s.task_model = scheduling::load_task_model(tasks);
+  const scheduling::TaskModel& m = *s.task_model;
+  int humans = 0, robots = 0;
+  std::string robot_names;
+  for (const auto& w : m.workers) {
+    if (w.kind == scheduling::WorkerKind::human) ++humans;
+    else ++robots, robot_names += (robot_names.empty() ? "" : ", ") + w.name;
+  }
+  if (humans != 1 || robots != 1)
+    node.fail("tasks", ca.tasks, fmt::format("a task model with one person and one robot ({} has {} and {})", tasks.string(), humans, robots));
+  const int robot = m.worker_index(s.robot);
+  if (robot < 0 || m.workers[static_cast<std::size_t>(robot)].kind != scheduling::WorkerKind::robot)
+    root.fail("robot", s.robot, fmt::format("a robot the task model {} lists: {}", tasks.string(), robot_names));
+  std::vector<std::string> names;
+  std::vector<char> person;
+  const int human = robot == 0 ? 1 : 0;
+  for (int i = 0; i < m.task_count(); ++i) {
+    names.push_back(m.tasks[static_cast<std::size_t>(i)].name);
+    person.push_back(m.can_do(i, human) ? 1 : 0);
+  }
+  read_cell_assembly_scripts(node, names, person, tasks.string(), ca);
+  auto part = [&](const char* key, const std::string& file, const char* type) {
+    const std::filesystem::path f = beside(path, file);
+    if (!std::filesystem::exists(f, no))
+      node.fail(key, file, "an existing scenario file (relative to the scenario's folder)");
+    auto sub = std::make_shared<Scenario>(load_scenario(f));
+    if (sub->type != type) node.fail(key, file, fmt::format("a scenario of type {} ({} is {})", type, f.string(), sub->type));
+    if (sub->robot != s.robot)
+      node.fail(key, file, fmt::format("a scenario on the cell's robot {} ({} is on {}, which the task model {} does not list)", s.robot, f.string(), sub->robot, tasks.string()));
+    return std::shared_ptr<const Scenario>(sub);
+  };
+  ca.teaching_scenario = part("teaching", ca.teaching, "walkthrough");
+  ca.correction_scenario = part("correction", ca.correction, "coaching");
+}
+
+}  // namespace
+
 Scenario load_scenario(const std::filesystem::path& path) {
   const ConfigNode root = ConfigNode::parse_file(path);
   Scenario s;
@@ -26,19 +83,21 @@ Scenario load_scenario(const std::filesystem::path& path) {
   s.description = root.text("description", "");
   s.type = root.choice("type", s.type,
                        {"cartesian_tracking", "walkthrough", "tool_excitation", "guiding",
-                        "scheduling", "coaching", "safety", "prediction_loop"});
+                        "scheduling", "coaching", "safety", "prediction_loop", "cell_assembly"});
   const bool walkthrough = s.type == "walkthrough";
   const bool excitation = s.type == "tool_excitation";
   const bool guiding = s.type == "guiding";
   const bool scheduling = s.type == "scheduling";
   const bool coaching = s.type == "coaching";
   const bool prediction_loop = s.type == "prediction_loop";
-  const bool safety = s.type == "safety" || prediction_loop;  // the loop has a safety section too
+  const bool cell_assembly = s.type == "cell_assembly";
+  // The loop and the cell have a safety section too.
+  const bool safety = s.type == "safety" || prediction_loop || cell_assembly;
   if (walkthrough) s.robot = "ga2000";
   if (coaching) s.robot = "kuka_lwr4", s.tool = "laser_pointer";  // the thesis's ch. 4 setup
   if (safety) s.tool = "none";  // the thesis's UR5 of ch. 6 (a tool has no capsule yet)
   // A walk-through run lasts as long as its painting path, pause and playback take.
-  if (!walkthrough && !excitation && !coaching) s.duration = root.number("duration", s.duration, Range::closed(0.1, 3600.0));
+  if (!walkthrough && !excitation && !coaching && !cell_assembly) s.duration = root.number("duration", s.duration, Range::closed(0.1, 3600.0));
   s.robot = root.text("robot", s.robot);
   s.tool = root.text("tool", s.tool);
   s.controller_rate =
@@ -73,6 +132,10 @@ Scenario load_scenario(const std::filesystem::path& path) {
     if (prediction_loop)
       if (auto c = root.find("prediction_loop"))
         read_prediction_loop_scenario(*c, s.prediction_loop);
+    if (cell_assembly) {
+      read_cell_assembly_scenario(root.at("cell_assembly"), s.cell_assembly);
+      load_cell_assembly_parts(root, path, s);
+    }
   } else if (coaching) {
     if (auto c = root.find("coaching")) read_coaching_scenario(*c, s.coaching);
     s.duration = coaching_duration(s.coaching);  // the path with its lead and tail
@@ -167,10 +230,16 @@ YAML::Node Scenario::resolved() const {
     n["guiding"] = params_to_yaml(guiding);
   } else if (type == "scheduling") {
     n["scheduling"] = params_to_yaml(scheduling);
-  } else if (type == "safety" || type == "prediction_loop") {
+  } else if (type == "safety" || type == "prediction_loop" || type == "cell_assembly") {
     n["duration"] = duration;
     n["safety"] = safety_to_yaml(safety);
     if (type == "prediction_loop") n["prediction_loop"] = prediction_loop_to_yaml(prediction_loop);
+    if (type == "cell_assembly") {
+      std::vector<std::string> names;
+      if (task_model)
+        for (const auto& t : task_model->tasks) names.push_back(t.name);
+      n["cell_assembly"] = cell_assembly_to_yaml(cell_assembly, names);
+    }
   } else if (type == "coaching") {
     n["coaching"] = coaching_to_yaml(coaching);
   } else {

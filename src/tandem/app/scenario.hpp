@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "tandem/app/cell_assembly_scenario.hpp"
 #include "tandem/app/coaching_scenario.hpp"
 #include "tandem/app/guiding_task.hpp"
 #include "tandem/app/painting_path.hpp"
@@ -138,7 +139,8 @@ struct Scenario {
   CoachingScenario coaching;           ///< coaching (thesis ch. 4)
   SafetyScenario safety;               ///< safety (thesis ch. 6; seeds: cell.seed + person)
   PredictionLoopScenario prediction_loop;           ///< prediction_loop (with `safety`; issue 18)
-  std::optional<scheduling::TaskModel> task_model;  ///< scheduling: loaded and validated
+  CellAssemblyScenario cell_assembly;               ///< cell_assembly (with `safety`; issue 18)
+  std::optional<scheduling::TaskModel> task_model;  ///< scheduling, cell_assembly: loaded and validated
   bool operator_enabled = false;
   sim::HandBehaviour operator_behaviour;
   /// Hand-intent offset from the reference handle point over time (world frame, m).

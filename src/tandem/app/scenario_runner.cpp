@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "tandem/app/cell_assembly_runner.hpp"
 #include "tandem/app/coaching_runner.hpp"
 #include "tandem/app/excitation_runner.hpp"
 #include "tandem/app/guiding_runner.hpp"
@@ -267,6 +268,7 @@ RunResult run_scenario(const Scenario& s, const RunOptions& o) {
   if (s.type == "safety") return run_safety(s, o);
   if (s.type == "prediction_loop") return run_prediction_loop(s, o);
   if (s.type == "coaching") return run_coaching(s, o);
+  if (s.type == "cell_assembly") return run_cell_assembly(s, o);
   const model::RobotDescription& robot = s.robot_description;
   const Pose X_flange_tcp =
       robot.flange_to_tool_mount() * (s.tool_description ? s.tool_description->tcp : Pose());

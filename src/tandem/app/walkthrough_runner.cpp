@@ -1,6 +1,7 @@
 #include "tandem/app/walkthrough_runner.hpp"
 
 #include <limits>
+#include <memory>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -48,7 +49,7 @@ class WalkthroughTruth : public runtime::Stage {
   WalkthroughTruth(const WalkthroughStage& w, const Painter& painter, const PaintingPath& path,
                    const runtime::SimProbe& probe, double period, runtime::WorkerLane& lane, std::size_t log_rows)
       : w_(w), painter_(painter), path_(path), probe_(probe), lane_(lane), speed_meter_(probe, period),
-        reserve_(*this, period), log_(columns(), log_rows) {}
+        reserve_(*this, period), log_(std::make_shared<runtime::Recorder>(columns(), log_rows)) {}
   const char* name() const noexcept override { return "walkthrough_truth"; }
 
   static std::vector<std::string> columns() {
@@ -91,10 +92,11 @@ class WalkthroughTruth : public runtime::Stage {
       const double v[] = {t, static_cast<double>(w_.phase()), x.x(), x.y(), x.z(), in.x(), in.y(), in.z(),
                           speed, fc.x(), fc.y(), fc.z(), fs.x(), fs.y(), fs.z(),
                           path_.spray_on(t) ? 1.0 : 0.0, static_cast<double>(w_.status()), w_.guiding() ? 1.0 : 0.0};
-      log_.add_row(v, std::size(v));
+      log_->add_row(v, std::size(v));
     }
   }
-  const runtime::Recorder& log() const { return log_; }
+  const runtime::Recorder& log() const { return *log_; }
+  std::shared_ptr<const runtime::Recorder> shared_log() const { return log_; }
 
   Accumulator follow_, residual_, residual_static_, residual_true_;
   double teach_speed_ = 0, play_speed_ = 0;
@@ -120,13 +122,13 @@ class WalkthroughTruth : public runtime::Stage {
   runtime::WorkerLane& lane_;
   runtime::TcpSpeedMeter speed_meter_;
   Reserve reserve_;
-  runtime::Recorder log_;
+  std::shared_ptr<runtime::Recorder> log_;
   long k_ = 0;
 };
 
 }  // namespace
 
-RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
+WalkthroughRun simulate_walkthrough(const Scenario& s, const RunOptions& o) {
   const model::RobotDescription& robot = s.robot_description;
   const model::ToolDescription& tool = *s.tool_description;
   const WalkthroughOperator op = walkthrough_operator(s);
@@ -212,23 +214,39 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
                     rig.events.first(kControllerFaultEvent, 5), program.first_trip().empty() ? "none" : program.first_trip()));
   }
 
-  r.folder = start_run_folder(o, s, cell.mjcf());
-  truth.log().write_csv(r.folder / "signals.csv");
-  rig.events.write_csv(r.folder / "events.csv");
-  write_run_mcap(r.folder, s, {&truth.log(), &rig.events, {}});
-  program.taught().save(r.folder / "taught_path.csv");
+  WalkthroughRun w;
+  w.result = std::move(r);
+  w.taught = program.taught();
+  w.taught_xyz = std::move(taught_xyz);
+  w.played = truth.played_;
+  w.log = truth.shared_log();
+  w.events = rig.events;
+  w.model_xml = cell.mjcf();
+  return w;
+}
+
+RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
+  const WalkthroughRun w = simulate_walkthrough(s, o);
+  RunResult r = w.result;
+  const model::RobotDescription& robot = s.robot_description;
+  const model::ToolDescription& tool = *s.tool_description;
+  r.folder = start_run_folder(o, s, w.model_xml);
+  w.log->write_csv(r.folder / "signals.csv");
+  w.events.write_csv(r.folder / "events.csv");
+  write_run_mcap(r.folder, s, {w.log.get(), &w.events, {}});
+  w.taught.save(r.folder / "taught_path.csv");
   write_summary(r);
 
-  const runtime::Recorder& log = truth.log();
+  const runtime::Recorder& log = *w.log;
   const auto t = log.values("t");
   auto col = [&](const char* name) { return log.values(name); };
   std::vector<double> ty, tz;
-  for (const auto& x : taught_xyz) {
+  for (const auto& x : w.taught_xyz) {
     ty.push_back(x.y());
     tz.push_back(x.z());
   }
   std::vector<double> py, pz;
-  for (const auto& x : truth.played_) {
+  for (const auto& x : w.played) {
     py.push_back(x.y());
     pz.push_back(x.z());
   }

@@ -46,7 +46,7 @@ const LivePersonParams& checked(const LivePersonParams& p) {
                         fmt::format("{}", p.script[i]),
                         fmt::format("-1 (the tool) or an object index 0..{}",
                                     static_cast<int>(p.objects.size()) - 1));
-  if (p.script.empty() && p.objects.empty() && p.tool_probability < 1.0)
+  if (p.script.empty() && !p.on_demand && p.objects.empty() && p.tool_probability < 1.0)
     throw ConfigError("LivePersonParams", "objects", "[]",
                       "at least one object, or tool_probability = 1");
   return p;
@@ -190,7 +190,7 @@ void LivePerson::next_target() {
   const int was_object = next_object_;
   next_object_ = -1;
   if (was == LiveTarget::home) {
-    if (!p_.script.empty()) {
+    if (!p_.script.empty() || p_.on_demand) {
       if (script_at_ >= p_.script.size()) {
         next_ = LiveTarget::home;  // the script is done: rest for good
         return;
@@ -208,7 +208,7 @@ void LivePerson::next_target() {
   }
   if (was == LiveTarget::object) {
     const bool chain = u(rng_) < p_.chain_probability;
-    if (!p_.script.empty()) {
+    if (!p_.script.empty() || p_.on_demand) {
       if (chain && script_at_ < p_.script.size() && p_.script[script_at_] >= 0 &&
           p_.script[script_at_] != was_object) {
         next_ = LiveTarget::object;
@@ -224,6 +224,27 @@ void LivePerson::next_target() {
     }
   }
   next_ = LiveTarget::home;
+}
+
+void LivePerson::append_script(const std::vector<int>& entries, const std::string& what) {
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    if (entries[i] < -1 || entries[i] >= static_cast<int>(person_.objects.size()))
+      throw ConfigError(what, fmt::format("[{}]", i), fmt::format("{}", entries[i]),
+                        fmt::format("-1 (the tool) or an object index 0..{}",
+                                    static_cast<int>(person_.objects.size()) - 1));
+  if (left_) return;
+  p_.script.insert(p_.script.end(), entries.begin(), entries.end());
+  if (phase_ == Phase::resting && phase_until_ == kNever) phase_until_ = t_;
+}
+
+bool LivePerson::idle() const noexcept {
+  return phase_ == Phase::resting && phase_until_ == kNever && script_at_ >= p_.script.size();
+}
+
+void LivePerson::leave() noexcept {
+  left_ = true;
+  p_.script.resize(std::min(script_at_, p_.script.size()));
+  p_.on_demand = true;  // nothing drawn either: home, and rest for good
 }
 
 void LivePerson::begin_reach(double t, const Vec3& tool, const std::vector<Vec3>& robot) {

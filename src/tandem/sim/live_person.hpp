@@ -22,6 +22,7 @@
 #include <array>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "tandem/core/config.hpp"
@@ -48,6 +49,9 @@ struct LivePersonParams {
   /// object, a chain to the next entry when that is an object too and chance allows). Empty:
   /// drawn — from home the tool with tool_probability, else an object, uniformly.
   std::vector<int> script;
+  /// The script is fed live by a caller (append_script(), e.g. the cell's task dispatch):
+  /// nothing is drawn, and the person rests at home once the entries fed so far are done.
+  bool on_demand = false;
   double object_jitter = 0.02;              ///< m
   double tool_probability = 0.35;           ///< of reaches leaving home (drawn script)
   double chain_probability = 0.2;           ///< at an object, chance to go on to another one
@@ -77,6 +81,7 @@ struct LivePersonParams {
   template <class V>
   void visit(V& v) {
     v.section("body", body);
+    v("on_demand", on_demand);
     v("home", home, Range::closed(-5.0, 5.0), "m");
     v("object_jitter", object_jitter, Range::closed(0.0, 0.2), "m");
     v("tool_probability", tool_probability, Range::closed(0.0, 1.0));
@@ -127,6 +132,17 @@ class LivePerson final : public HumanSource {
   /// (TCP, m), `robot` points on the robot (e.g. capsule end points) for the in-the-way test.
   void step(double t, const Vec3& tool, const std::vector<Vec3>& robot);
 
+  /// on_demand: queues script entries (−1 the tool, k ≥ 0 object k; ConfigError naming
+  /// `what` for another value); a person resting for good starts on them at the next step.
+  void append_script(const std::vector<int>& entries, const std::string& what);
+  /// on_demand: every entry fed so far is done and the person rests at home (after the rest
+  /// that ends a reach home).
+  bool idle() const noexcept;
+  /// The person leaves the cell: the entries not begun are dropped, the reach in progress
+  /// ends and the hand comes home, and no entry is taken any more.
+  void leave() noexcept;
+  bool left() const noexcept { return left_; }
+
   /// The true skeleton at t, for t within the current step (the plan as re-targeted last).
   model::SkeletonFrame skeleton(double t) const noexcept override;
   /// The reaching hand joint at t (same validity), m.
@@ -175,6 +191,7 @@ class LivePerson final : public HumanSource {
   std::vector<LiveReach> reaches_;
   Vec3 last_hand_{Vec3::Zero()};
   bool have_last_hand_ = false;
+  bool left_ = false;
   double upper_arm_ = 0.0, forearm_hand_ = 0.0, forearm_ = 0.0;
 };
 
