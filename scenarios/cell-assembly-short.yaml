@@ -31,15 +31,24 @@ cell_assembly:
   person:
     home: [0.80, 0.40, 0.03]   # as prediction-closed-loop.yaml: away from the place point
     tool_standoff: 0.30
+    # Assembly steps follow each other: no chaining drawn (the script is the order), short
+    # rests at home between steps.
+    chain_probability: 0.0
+    rest_min: 0.3
+    rest_max: 0.6
   stations:
     tray: [0.84, 0.58, 0.05]     # the kit tray, to the person's right
-    fixture: [0.74, -0.18, 0.05] # the panel fixture in front of the person, 0.3 m from the path
-    bench: [0.62, 0.10, 0.05]    # the side bench
+    fixture: [0.80, 0.10, 0.05]  # the panel fixture in front of the person, 0.35 m from the path
+    bench: [0.92, -0.15, 0.05]   # the side bench, to the person's left
   scripts:
     scan_order: [tray]
     place_faceplate: [tray, fixture]
     insert_buttons: [tray, fixture, fixture, tray, fixture]
     mount_display: [tray, fixture]
     screw_display: [bench, fixture, fixture]
+    prepare_cover: [bench, bench, tray]
     take_cover: [tool, fixture]
-  replan: {budget: 0.1}
+  # An idle person with nothing of their own ready takes a ready robot task half the time
+  # (LineSimParams' default is 0.3; here a person eager to go on): layer 1 re-plans then.
+  out_of_plan_probability: 0.5
+  replan: {budget: 0.1}   # s, the issue's default

@@ -104,7 +104,7 @@ struct Production {
   std::vector<double> min_clearance;  ///< per cycle, m
   double oe_error = NAN, nominal_error = NAN;  ///< s, mean |predicted end − actual end|
   long samples = 0, dropouts = 0, infeasible = 0, stops = 0, pauses = 0;
-  int out_of_order = 0;
+  int out_of_order = 0, out_of_plan = 0;
   bool person_gone = false;
   double sim_time = 0.0, wall = 0.0;
   std::unique_ptr<runtime::Recorder> trace;
@@ -240,7 +240,8 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
     }
     CellProductionStage production(m, ca, method_of(name), plan, std::move(predictors),
                                    person.person(), safety,
-                                   person.person().hand_joint(), source, prediction.rate(), rig.lane, period);
+                                   person.person().hand_joint(), source, prediction.rate(), rig.lane, period,
+                                   static_cast<std::uint64_t>(s.cell.seed) * 7919u + 17u);
     PathRateGovernor governor(source, safety, sc.governor_start, sc.governor_stop, production.rate_limit());
     const double time_limit = (ca.max_cycle_factor + 1.0) * plan.makespan * ca.cycles + 30.0;
     CellTruth truth(kin, cell_setup.tool, rig.probe, person, production, source, prediction, ca.cycles, period, time_limit);
@@ -262,6 +263,7 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
     }
     pr.dropouts = production.hand_dropouts();
     pr.out_of_order = production.out_of_order();
+    pr.out_of_plan = production.out_of_plan();
     pr.person_gone = production.person_gone();
     pr.infeasible = safety.counters().infeasible;
     pr.stops = safety.counters().stops;
@@ -280,7 +282,8 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
                      std::initializer_list<const char*> keys) {
     for (const char* k : keys)
       for (const auto& mv : from)
-        if (mv.key == k) r.metrics.push_back({prefix + mv.key, label + mv.label, mv.value, mv.unit});
+        if (mv.key == k)
+          r.metrics.push_back({prefix + mv.key, mv.label.rfind(label, 0) == 0 ? mv.label : label + mv.label, mv.value, mv.unit});
   };
   forward(taught.result.metrics, "teaching_", "teaching: ",
           {"teach_intent_following_rms_mm", "teach_peak_speed", "taught_samples", "playback_path_error_rms_mm",
@@ -317,6 +320,8 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
     r.metrics.push_back({n + "_human_idle_mean_s", n + ": person idle per cycle, mean", hi / nc, "s"});
     r.metrics.push_back({n + "_replans", n + ": layer-1 re-plans applied", static_cast<double>(replans), ""});
     r.metrics.push_back({n + "_out_of_order", n + ": layer-2 dispatches ahead of the plan", static_cast<double>(pr.out_of_order), ""});
+    r.metrics.push_back({n + "_out_of_plan", n + ": robot tasks the person took out of plan", static_cast<double>(pr.out_of_plan), ""});
+    r.metrics.push_back({n + "_hand_dropouts", n + ": OE-DTW samples without a usable fused hand", static_cast<double>(pr.dropouts), ""});
     r.metrics.push_back({n + "_min_clearance_mm", n + ": smallest robot-person clearance (capsules, true)", 1e3 * cmin, "mm"});
     r.metrics.push_back({n + "_infeasible_cycles", n + ": infeasible QP periods", static_cast<double>(pr.infeasible), ""});
     r.metrics.push_back({n + "_pauses", n + ": reaction-policy pauses", static_cast<double>(pr.pauses), ""});

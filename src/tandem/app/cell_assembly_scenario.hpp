@@ -43,6 +43,10 @@ struct CellAssemblyScenario {
   PredictionStageParams prediction;
   scheduling::ReplanParams replan;
   double sample_period = 0.1;     ///< s, the fused hand sampled for OE-DTW
+  /// When the person is idle with nothing of their own ready, the chance (drawn once per idle
+  /// spell, seeded by cell.seed) that they take a ready robot task out of plan (LineSimParams'
+  /// default); layer 1 re-plans then (two_layer).
+  double out_of_plan_probability = 0.3;
   double person_leaves_at = -1.0;  ///< s of production time (< 0: never): the person stops working
   /// A cycle longer than this many times the planned makespan is given up (the run goes on).
   double max_cycle_factor = 6.0;
@@ -62,6 +66,7 @@ struct CellAssemblyScenario {
     v.section("prediction", prediction);
     v.section("replan", replan);
     v("sample_period", sample_period, Range::closed(0.01, 1.0), "s");
+    v("out_of_plan_probability", out_of_plan_probability, Range::closed(0.0, 1.0));
     v("person_leaves_at", person_leaves_at, Range::any(), "s");
     v("max_cycle_factor", max_cycle_factor, Range::closed(1.5, 100.0));
   }

@@ -13,7 +13,8 @@ CellProductionStage::CellProductionStage(
     const scheduling::TaskModel& m, const CellAssemblyScenario& ca, scheduling::Method method,
     const scheduling::Schedule& plan, std::vector<std::unique_ptr<scheduling::OeDtw>> predictors,
     sim::LivePerson& person, const SafetyStage& safety, model::SkeletonJoint hand,
-    const PickPlaceSource& source, const double* reaction, runtime::WorkerLane& lane, double period)
+    const PickPlaceSource& source, const double* reaction, runtime::WorkerLane& lane, double period,
+    std::uint64_t seed)
     : m_(m),
       ca_(ca),
       method_(method),
@@ -26,7 +27,8 @@ CellProductionStage::CellProductionStage(
       reaction_(reaction),
       lane_(lane),
       period_(period),
-      job_(m, ca.replan) {
+      job_(m, ca.replan),
+      rng_(seed) {
   if (m.worker_count() != 2 || m.workers[0].kind == m.workers[1].kind)
     throw ConfigError(m.source_file, "workers", std::to_string(m.worker_count()),
                       "one person and one robot");
@@ -93,8 +95,9 @@ void CellProductionStage::finish_person_task(double now) noexcept {
   coord_.task_finished(human_, now);
 }
 
-void CellProductionStage::start(int worker, const scheduling::Dispatch& d, double now) {
-  coord_.task_started(worker, d.task, now);
+void CellProductionStage::start(int worker, const scheduling::Dispatch& d, double now, bool report) {
+  if (report) coord_.task_started(worker, d.task, now);
+  if (worker == human_) drawn_ = false;
   if (d.out_of_order) ++out_of_order_;
   if (worker == robot_) {
     robot_progress_ = 0.0;
@@ -177,14 +180,25 @@ void CellProductionStage::update(runtime::Cycle& c) noexcept {
     job_.requested = now;
     job_posted_ = lane_.post(job_);
   }
-  // Dispatch the idle workers.
+  // Dispatch the idle workers: the person first (who may take a robot task that just became
+  // ready before the robot does).
+  if (!gone_ && coord_.running(human_).task < 0 && person_.idle()) {
+    const scheduling::Dispatch d = coord_.next_dispatch(human_, now);
+    if (d.task >= 0) {
+      start(human_, d, now);
+    } else if (const int i = coord_.out_of_plan_candidate(human_); !drawn_ && i >= 0) {
+      // Nothing of their own ready: once per idle spell the person may take a robot task.
+      drawn_ = true;
+      if (std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < ca_.out_of_plan_probability) {
+        coord_.out_of_plan(human_, i, now);
+        ++out_of_plan_;
+        start(human_, {i, false}, now, false);
+      }
+    }
+  }
   if (coord_.running(robot_).task < 0) {
     const scheduling::Dispatch d = coord_.next_dispatch(robot_, now);
     if (d.task >= 0) start(robot_, d, now);
-  }
-  if (!gone_ && coord_.running(human_).task < 0 && person_.idle()) {
-    const scheduling::Dispatch d = coord_.next_dispatch(human_, now);
-    if (d.task >= 0) start(human_, d, now);
   }
   // The cycle's end (or given up when far beyond the plan).
   const bool all_done = coord_.tasks_left() == 0;

@@ -13,7 +13,9 @@
 /// The person's side (feeding the simulated person its script) allocates; the coordinator, the
 /// books and the job hand-over do not (sized at construction).
 
+#include <cstdint>
 #include <memory>
+#include <random>
 #include <vector>
 
 #include "tandem/app/cell_assembly_scenario.hpp"
@@ -58,7 +60,7 @@ class CellProductionStage : public runtime::Stage {
                       std::vector<std::unique_ptr<scheduling::OeDtw>> predictors,
                       sim::LivePerson& person, const SafetyStage& safety, model::SkeletonJoint hand,
                       const PickPlaceSource& source, const double* reaction,
-                      runtime::WorkerLane& lane, double period);
+                      runtime::WorkerLane& lane, double period, std::uint64_t seed);
   const char* name() const noexcept override { return "cell_production"; }
   void update(runtime::Cycle& c) noexcept override;
 
@@ -85,6 +87,8 @@ class CellProductionStage : public runtime::Stage {
   /// Tasks dispatched by layer 2 ahead of the plan, and re-plan requests left unserved because
   /// the lane was busy with one (served next).
   int out_of_order() const noexcept { return out_of_order_; }
+  /// Robot tasks the person took out of plan.
+  int out_of_plan() const noexcept { return out_of_plan_; }
 
  private:
   struct ReplanJob : runtime::Job {
@@ -104,7 +108,8 @@ class CellProductionStage : public runtime::Stage {
   void end_cycle(double now, bool completed) noexcept;
   void record(int worker, int task, double start, double end) noexcept;
   void finish_person_task(double now) noexcept;
-  void start(int worker, const scheduling::Dispatch& d, double now);
+  /// `report`: tell the coordinator (task_started; out_of_plan() has told it already).
+  void start(int worker, const scheduling::Dispatch& d, double now, bool report = true);
   CellCycle& current() noexcept { return cycles_[static_cast<std::size_t>(done_cycles_)]; }
 
   const scheduling::TaskModel& m_;
@@ -135,7 +140,9 @@ class CellProductionStage : public runtime::Stage {
   std::vector<Sample> task_samples_;  // the person's running task
   double oe_sum_ = 0.0, nominal_sum_ = 0.0;
   long samples_ = 0, dropouts_ = 0;
-  int out_of_order_ = 0;
+  int out_of_order_ = 0, out_of_plan_ = 0;
+  std::mt19937_64 rng_;
+  bool drawn_ = false;  // the out-of-plan draw of this idle spell was made
 };
 
 }  // namespace tandem::app
