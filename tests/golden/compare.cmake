@@ -28,8 +28,10 @@ if(json_error)
   message(FATAL_ERROR "no run_folder in the output of tandem run: ${json_error}\n${stdout}")
 endif()
 
-# plan_solve_time_s: the scheduling runner's wall time of the layer-1 solve.
-set(wall_clock_keys "\"wall_time_s\"" "\"real_time_factor\"" "\"run_folder\"" "\"plan_solve_time_s\"")
+# plan_solve_time_s: the scheduling runner's wall time of the layer-1 solve; replan_wall_*: the
+# cell-assembly runner's wall time of its budgeted re-plans.
+set(wall_clock_keys "\"wall_time_s\"" "\"real_time_factor\"" "\"run_folder\"" "\"plan_solve_time_s\""
+    "\"replan_wall_p50_ms\"" "\"replan_wall_p95_ms\"")
 function(read_summary path out_var)
   # Characters CMake lists treat specially (';' separates, brackets group) are masked first.
   file(READ ${path} text)

@@ -104,7 +104,8 @@ int run_one(const std::filesystem::path& file, const CommonRunFlags& f) {
 
 /// The demo: every scenario a capability contributes, in order; one table (or JSON) each.
 int run_demo(const CommonRunFlags& f) {
-  const std::vector<std::string> names = {"demo.yaml", "walkthrough-painting.yaml", "coaching-single.yaml"};
+  const std::vector<std::string> names = {"demo.yaml", "walkthrough-painting.yaml", "coaching-single.yaml",
+                                          "cell-assembly-short.yaml"};
   app::RunOptions o;
   o.runs_root = f.out;
   o.seed = f.seed;
@@ -244,7 +245,9 @@ int main(int argc, char** argv) {
       "demo",
       "run the demonstrations and print their metrics: the UR5 cell following a Cartesian path while the\n"
       "simulated operator grasps and pushes; walk-through teaching of a painting path at 2 m/s and playback;\n"
-      "robot coaching: a manual correction of a taught path, rejoined passively (scenarios/coaching-single.yaml)");
+      "robot coaching: a manual correction of a taught path, rejoined passively (scenarios/coaching-single.yaml);\n"
+      "the assembly cell in one run: teach, correct, 2 production cycles beside a live person, static plan vs\n"
+      "layer 1 + 2 live (scenarios/cell-assembly-short.yaml)");
   add_run_flags(demo, demo_flags);
 
   std::string scenario_file;

@@ -78,6 +78,11 @@ TEST_F(Cli, DemoJsonPrintsOneObjectAndWritesTheRunFolders) {
   const auto& w = all["runs"]["walkthrough-painting"]["metrics"];
   EXPECT_LE(w["residual_force_rms_dynamic"].get<double>(), 1.0);
   EXPECT_GT(w["residual_force_rms_static"].get<double>(), w["residual_force_rms_dynamic"].get<double>());
+  // The whole cell (issue 18): taught, corrected, and both methods' cycles done.
+  ASSERT_TRUE(all["runs"].contains("cell-assembly-short"));
+  const auto& cell = all["runs"]["cell-assembly-short"];
+  EXPECT_TRUE(cell["passed"].get<bool>());
+  EXPECT_EQ(cell["metrics"]["two_layer_cycles_completed"].get<double>(), 2.0);
   const auto j = all["runs"]["demo"];
   EXPECT_TRUE(j["passed"].get<bool>());
   EXPECT_GT(j["metrics"]["real_time_factor"].get<double>(), 1.0);
