@@ -80,7 +80,10 @@ TEST(CellAssembly, APersonWhoLeavesMidTaskIsReplannedAndTheRunGoesOn) {
   CellAssemblyScenario& ca = s.cell_assembly;
   ca.cycles = 1;
   ca.methods = {"two_layer"};
-  ca.person_leaves_at = 3.0;  // s: the person's first task (scan_order, ~4 s) is under way
+  ca.out_of_plan_probability = 0.0;
+  // s: the person's first task (mount_display, ~9-15 s into the cycle: the robot scans and
+  // places the faceplate first) is under way.
+  ca.person_leaves_at = 11.0;
   RunOptions o;
   o.runs_root = fs::temp_directory_path() / ("tandem-cell-assembly-test-" + std::to_string(::getpid()));
   fs::remove_all(o.runs_root);
