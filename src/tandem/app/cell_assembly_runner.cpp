@@ -170,6 +170,7 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
   const SafetyScenario& sc = s.safety;
   RunOptions quiet = o;
   quiet.stages_before.clear(), quiet.stages_after.clear();
+  quiet.live = nullptr;  // the cell run does not stream (--live) yet
 
   // 1. Teaching by walk-through, on the cell's robot.
   Scenario teach = *ca.teaching_scenario;

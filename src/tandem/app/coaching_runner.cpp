@@ -4,11 +4,14 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 
 #include <fmt/format.h>
 
 #include "tandem/app/coaching_stage.hpp"
 #include "tandem/app/intent_wander.hpp"
+#include "tandem/app/joint_columns.hpp"
+#include "tandem/app/live_signals_tap.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
 #include "tandem/app/run_output.hpp"
@@ -216,14 +219,9 @@ class CoachingTruth : public runtime::Stage {
         nominal_k_(s.coaching.controller.coaching.stiffness.nominal),
         tank_floor_(s.coaching.controller.coaching.stiffness.tank.min_energy),
         signals_every_(std::max(1L, std::lround(s.controller_rate / s.record_rate))),
+        dof_(static_cast<int>(s.robot_description.joints.size())),
         signals_(std::make_shared<runtime::Recorder>(
-            std::vector<std::string>{"t",          "phase",       "force_x",     "force_y",
-                                     "force_z",    "stiffness_x", "stiffness_z", "damping_x",
-                                     "braking",    "tank_energy", "speed",       "ref_x",
-                                     "ref_y",      "ref_z",       "setpoint_x",  "setpoint_y",
-                                     "setpoint_z", "tcp_x",       "tcp_y",       "tcp_z",
-                                     "intent_x",   "intent_y",    "intent_z"},
-            periods(s, period) / static_cast<std::size_t>(signals_every_) + 2)),
+            signals_columns(dof_), periods(s, period) / static_cast<std::size_t>(signals_every_) + 2)),
         trace_(trace_channels(), periods(s, period)) {}
   const char* name() const noexcept override { return "coaching_truth"; }
 
@@ -231,6 +229,18 @@ class CoachingTruth : public runtime::Stage {
     return static_cast<std::size_t>(s.duration / period) + 16;
   }
   static constexpr std::size_t kSharedChannels = 11;  // t ... speed, in both recordings
+  static constexpr std::size_t kPointChannels = 12;   // reference, set-point, TCP, intent (x, y, z)
+  /// signals.csv: the shared channels, the four points, then the measured q_1..q_dof.
+  static std::vector<std::string> signals_columns(int dof) {
+    std::vector<std::string> c = {"t",          "phase",       "force_x",     "force_y",
+                                  "force_z",    "stiffness_x", "stiffness_z", "damping_x",
+                                  "braking",    "tank_energy", "speed",       "ref_x",
+                                  "ref_y",      "ref_z",       "setpoint_x",  "setpoint_y",
+                                  "setpoint_z", "tcp_x",       "tcp_y",       "tcp_z",
+                                  "intent_x",   "intent_y",    "intent_z"};
+    append_joint_columns(c, dof);
+    return c;
+  }
   static std::vector<std::string> trace_channels() {
     return {"t",           "phase",       "force_x",   "force_y", "force_z",
             "stiffness_x", "stiffness_z", "damping_x", "braking", "tank",
@@ -320,6 +330,7 @@ class CoachingTruth : public runtime::Stage {
       for (std::size_t i = 0; i < std::size(points); ++i)
         for (int a = 0; a < 3; ++a)
           signals_->set(kSharedChannels + 3 * i + static_cast<std::size_t>(a), (*points[i])[a]);
+      set_joint_columns(*signals_, kSharedChannels + kPointChannels, cy.measurement->q, dof_);
     }
   }
   /// signals.csv, shared with the run's result.
@@ -347,17 +358,24 @@ class CoachingTruth : public runtime::Stage {
   double last_tank_ = 0, release_time_ = -1;
   bool have_tank_ = false;
   long signals_every_, k_ = 0;
+  int dof_;
   std::shared_ptr<runtime::Recorder> signals_;
   runtime::Recorder trace_;
 };
 
+
+/// signals.csv columns that feed /plot/interaction (run.mcap and --live).
+InteractionFields coaching_interaction_fields(const Scenario& s) {
+  return {{{"tank_j", "tank_energy"}, {"stiffness", "stiffness_x"}},
+          {{"tank_min_j", s.coaching.controller.coaching.stiffness.tank.min_energy}}};
+}
 
 }  // namespace
 
 CoachingRun simulate_coaching(const Scenario& s, bool progress,
                               const std::vector<runtime::Stage*>& stages_before,
                               const std::vector<runtime::Stage*>& stages_after,
-                              int worker_latency_periods) {
+                              int worker_latency_periods, const RunOptions* live_options) {
   const model::RobotDescription& robot = s.robot_description;
   const model::ToolDescription& tool = *s.tool_description;
   const CoachingScenario& c = s.coaching;
@@ -398,9 +416,15 @@ CoachingRun simulate_coaching(const Scenario& s, bool progress,
   CoachingStage program(s, nominal, period, rig.lane);
   CoachingTruth truth(s, program, op, rig.probe, period);
   rig.add(stages_before).add(op).add(program).add(truth).add(stages_after);
+  const RunOptions* lo = live_options != nullptr && live_options->live != nullptr ? live_options : nullptr;
+  std::optional<LiveSignalsTap> live;
+  if (lo != nullptr) live.emplace(*lo->live, s, *truth.signals(), coaching_interaction_fields(s));
   const runtime::SimRunStats stats =
       run_with_progress(rig, robot.home, s.name, progress, s.duration,
-                        std::lround(s.duration / cell.physics_dt()), {}, 400);
+                        std::lround(s.duration / cell.physics_dt()), {}, 400, lo ? lo->live_pace : 0.0,
+                        lo ? lo->live_lateness : nullptr);
+  if (lo && lo->live_overruns) *lo->live_overruns = stats.overruns;
+  live.reset();  // after the loop's last row: sends the rows left
   const double sim_time = cell.time(), wall = stats.wall_time;
   run.model_xml = cell.mjcf();
   run.joins = program.joins();
@@ -751,7 +775,7 @@ const char* kAxis[3] = {"x", "y", "z"};
 
 RunResult run_coaching(const Scenario& s, const RunOptions& o) {
   const CoachingRun run =
-      simulate_coaching(s, o.progress, o.stages_before, o.stages_after, o.worker_latency_periods);
+      simulate_coaching(s, o.progress, o.stages_before, o.stages_after, o.worker_latency_periods, &o);
   RunResult r;
   r.scenario = s.name;
   r.metrics = run.metrics;
@@ -760,10 +784,7 @@ RunResult run_coaching(const Scenario& s, const RunOptions& o) {
   write_summary(r);
   run.signals->write_csv(r.folder / "signals.csv");
   run.events.write_csv(r.folder / "events.csv");
-  write_run_mcap(r.folder, s,
-                 {run.signals.get(), &run.events,
-                  {{{"tank_j", "tank_energy"}, {"stiffness", "stiffness_x"}},
-                   {{"tank_min_j", s.coaching.controller.coaching.stiffness.tank.min_energy}}}});
+  write_run_mcap(r.folder, s, {run.signals.get(), &run.events, coaching_interaction_fields(s)});
 
   // Shaded: correcting (phase 1); the rejoining phases are in the phase trace.
   std::vector<std::pair<double, double>> bands;

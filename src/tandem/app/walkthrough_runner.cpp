@@ -2,11 +2,14 @@
 
 #include <limits>
 #include <memory>
+#include <optional>
 #include <cmath>
 
 #include <fmt/format.h>
 
 #include "tandem/app/controller_events.hpp"
+#include "tandem/app/joint_columns.hpp"
+#include "tandem/app/live_signals_tap.hpp"
 #include "tandem/app/painting_path.hpp"
 #include "tandem/app/polyline_distance.hpp"
 #include "tandem/app/rms_accumulator.hpp"
@@ -47,15 +50,19 @@ class Painter : public runtime::Stage {
 class WalkthroughTruth : public runtime::Stage {
  public:
   WalkthroughTruth(const WalkthroughStage& w, const Painter& painter, const PaintingPath& path,
-                   const runtime::SimProbe& probe, double period, runtime::WorkerLane& lane, std::size_t log_rows)
+                   const runtime::SimProbe& probe, double period, runtime::WorkerLane& lane, std::size_t log_rows,
+                   int dof)
       : w_(w), painter_(painter), path_(path), probe_(probe), lane_(lane), speed_meter_(probe, period),
-        reserve_(*this, period), log_(std::make_shared<runtime::Recorder>(columns(), log_rows)) {}
+        reserve_(*this, period), log_(std::make_shared<runtime::Recorder>(columns(dof), log_rows)), dof_(dof) {}
   const char* name() const noexcept override { return "walkthrough_truth"; }
 
-  static std::vector<std::string> columns() {
-    return {"t", "phase", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z", "speed",
-            "contact_fx", "contact_fy", "contact_fz", "static_fx", "static_fy", "static_fz",
-            "spray", "status", "guiding"};
+  /// The 200 Hz log's columns; the measured joint angles q_1..q_dof last (run.mcap's robot).
+  static std::vector<std::string> columns(int dof) {
+    std::vector<std::string> c = {"t", "phase", "tcp_x", "tcp_y", "tcp_z", "intent_x", "intent_y", "intent_z", "speed",
+                                  "contact_fx", "contact_fy", "contact_fz", "static_fx", "static_fy", "static_fz",
+                                  "spray", "status", "guiding"};
+    append_joint_columns(c, dof);
+    return c;
   }
 
   void update(runtime::Cycle& c) noexcept override {
@@ -93,6 +100,7 @@ class WalkthroughTruth : public runtime::Stage {
                           speed, fc.x(), fc.y(), fc.z(), fs.x(), fs.y(), fs.z(),
                           path_.spray_on(t) ? 1.0 : 0.0, static_cast<double>(w_.status()), w_.guiding() ? 1.0 : 0.0};
       log_->add_row(v, std::size(v));
+      set_joint_columns(*log_, std::size(v), c.measurement->q, dof_);
     }
   }
   const runtime::Recorder& log() const { return *log_; }
@@ -123,6 +131,7 @@ class WalkthroughTruth : public runtime::Stage {
   runtime::TcpSpeedMeter speed_meter_;
   Reserve reserve_;
   std::shared_ptr<runtime::Recorder> log_;
+  int dof_;
   long k_ = 0;
 };
 
@@ -146,11 +155,19 @@ WalkthroughRun simulate_walkthrough(const Scenario& s, const RunOptions& o) {
   Painter painter(program, path, handle_offset, rig.person);
   // Room for the 200 Hz log up to the time limit, so that recording never allocates.
   const auto log_rows = static_cast<std::size_t>(time_limit * s.controller_rate / 5.0) + 16;
-  WalkthroughTruth truth(program, painter, path, rig.probe, period, rig.lane, log_rows);
+  WalkthroughTruth truth(program, painter, path, rig.probe, period, rig.lane, log_rows,
+                         static_cast<int>(robot.joints.size()));
   rig.add(o.stages_before).add(program).add(painter).add(truth).add(o.stages_after);
-  const double wall = run_with_progress(rig, robot.home, s.name, o.progress, expected, std::numeric_limits<long>::max(),
-                                        [&] { return program.done() || !(cell.time() < time_limit); })
-                          .wall_time;
+  const InteractionFields fields{};  // run.mcap's and --live's: the signals and the scene
+  std::optional<LiveSignalsTap> live;
+  if (o.live != nullptr) live.emplace(*o.live, s, truth.log(), fields);
+  const runtime::SimRunStats stats =
+      run_with_progress(rig, robot.home, s.name, o.progress, expected, std::numeric_limits<long>::max(),
+                        [&] { return program.done() || !(cell.time() < time_limit); }, 200,
+                        o.live ? o.live_pace : 0.0, o.live ? o.live_lateness : nullptr);
+  const double wall = stats.wall_time;
+  if (o.live && o.live_overruns) *o.live_overruns = stats.overruns;
+  live.reset();  // after the loop's last row: sends the rows left
 
   // Playback against the taught path: geometric distance, and error at the matching taught time.
   std::vector<Vec3> taught_xyz;
@@ -233,7 +250,7 @@ RunResult run_walkthrough(const Scenario& s, const RunOptions& o) {
   r.folder = start_run_folder(o, s, w.model_xml);
   w.log->write_csv(r.folder / "signals.csv");
   w.events.write_csv(r.folder / "events.csv");
-  write_run_mcap(r.folder, s, {w.log.get(), &w.events, {}});
+  write_run_mcap(r.folder, s, {w.log.get(), &w.events, InteractionFields{}});
   w.taught.save(r.folder / "taught_path.csv");
   write_summary(r);
 
