@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
 #include "tandem/app/pick_place_path.hpp"
+#include "tandem/app/safety_tracking_stage.hpp"
 #include "tandem/model/capsule_cover.hpp"
 
 namespace tandem::app {
@@ -19,20 +21,17 @@ Pose flange_to_tcp(const Scenario& s) {
 
 }  // namespace
 
-SafetyCell::SafetyCell(const Scenario& s)
-    : kin(s.robot_description, flange_to_tcp(s)),
-      human(model::load_human(model::find_human_file(s.safety.human))) {
+SafetyCell::SafetyCell(const Scenario& s) : kin(s.robot_description, flange_to_tcp(s)) {
   const SafetyScenario& sc = s.safety;
   const model::RobotDescription& robot = s.robot_description;
   if (s.tool_description)
     for (const auto& c :
          model::covering_capsules(*s.tool_description, robot.flange * robot.flange_to_tool_mount()))
       tool.push_back({kin.dof() - 1, c});
-  seen = human;
-  for (double& r : seen.radius) r += sc.perfect_tracking ? 0.0 : sc.tracking_margin;
-  seen_one_camera = human;
-  for (double& r : seen_one_camera.radius)
-    r += sc.perfect_tracking ? 0.0 : std::max(sc.tracking_margin, sc.single_camera_margin);
+  SafetyHumanModels models = safety_human_models(sc);
+  human = std::move(models.human);
+  seen = std::move(models.seen);
+  seen_one_camera = std::move(models.seen_one_camera);
   const PickPlacePath path(sc.path);
   const Pose X_home = kin.fk(robot.home);
   const double turn = std::atan2(path.start().y(), path.start().x()) -

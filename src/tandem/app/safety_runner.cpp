@@ -21,6 +21,7 @@
 #include "tandem/app/safety_person_stage.hpp"
 #include "tandem/app/safety_cell.hpp"
 #include "tandem/app/safety_stage.hpp"
+#include "tandem/app/safety_tracking_source.hpp"
 #include "tandem/app/safety_tracking_stage.hpp"
 #include "tandem/app/scene_log.hpp"
 #include "tandem/app/scene_svg.hpp"
@@ -536,6 +537,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
   const std::string log_method =
       std::find(sc.methods.begin(), sc.methods.end(), "cbf") != sc.methods.end() ? "cbf" : sc.methods.front();
   std::unique_ptr<runtime::Recorder> log_scene;
+  int run_index = 0;
   for (const auto& name : sc.methods) {
     const SafetyMethod method = parse_safety_method(name);
     for (int k = 0; k < sc.people; ++k) {
@@ -552,8 +554,18 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
       pp.seed = seed;
       SafetyPersonStage person(pp, human);
       runtime::Latest<TrackedPerson> tracked;
-      SafetyTrackingStage tracking(sc, seed, seen_human, seen_human_one_camera, human,
-                                   method == SafetyMethod::ssm, person, tracked);
+      // In-process tracking, or (tandem node control) a stage in its place that takes the
+      // tracking node's output.
+      std::optional<SafetyTrackingStage> local;
+      std::unique_ptr<runtime::Stage> remote;
+      if (o.safety_tracking)
+        remote = o.safety_tracking->make_stage({run_index, seed, method == SafetyMethod::ssm},
+                                               tracked);
+      else
+        local.emplace(sc, seed, seen_human, seen_human_one_camera, human,
+                      method == SafetyMethod::ssm, person, tracked);
+      ++run_index;
+      runtime::Stage& tracking = remote ? *remote : static_cast<runtime::Stage&>(*local);
       PickPlaceSource source(sc.path, X_start.orientation, period);
       SafetyStage safety(sc, method, kin, tool, source, tracked, person.body(), q_start);
       PathRateGovernor governor(source, safety, sc.governor_start, sc.governor_stop);
@@ -575,7 +587,7 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
                     nominal, sc.filter.barriers.barrier.safety_distance);
       const runtime::SimRunStats run_stats = run_with_progress(
           rig, q_start, fmt::format("{} {} person {}", s.name, name, seed), o.progress, s.duration,
-          std::lround(s.duration / cell.physics_dt()), {}, 200, live ? o.live_pace : 0.0,
+          std::lround(s.duration / cell.physics_dt()), {}, 200, live ? o.live_pace : o.pace,
           live ? o.live_lateness : nullptr);
       if (live && o.live_overruns) *o.live_overruns = run_stats.overruns;
       stats.push_back(truth.finish());
