@@ -316,3 +316,49 @@ test('prediction closed-loop run: clearance, intention decisions and events of c
     await fh.close();
   }
 });
+
+test('cell-assembly run: clearance and every production cycle as run (layer 1 + 2)', async () => {
+  const out = path.join(OUT, 'cell-assembly');
+  fs.rmSync(out, { recursive: true, force: true });
+  fs.mkdirSync(out, { recursive: true });
+  execFileSync(BIN, ['run', path.join(SRC, 'scenarios/cell-assembly-short.yaml'), '--out', out, '--json'],
+               { stdio: ['ignore', 'pipe', 'inherit'] });
+  const folder = path.join(out, fs.readdirSync(out)[0]);
+  const { fh, reader } = await openCounted(path.join(folder, 'run.mcap'));
+  try {
+    const topics = [...reader.channelsById.values()].map((c) => c.topic).sort();
+    assert.deepEqual(topics, ['/events', '/plot/safety', '/schedule']);
+    const byTopic = await readAll(reader);
+    checkSchemas(reader, byTopic);
+    const trace = readCsv(path.join(folder, 'trace-two_layer.csv'));
+    const plot = byTopic.get('/plot/safety');
+    assert.equal(plot.length, trace.rows.length);
+    trace.col('clearance_m').forEach((c, i) => assert.ok(Math.abs(plot[i].value.clearance_m - Number(c)) <= 1e-9 * Math.max(1, Math.abs(Number(c))), `clearance row ${i}`));
+    // Every task as run (tasks.csv, in s from its cycle's start) is a task_start event at its
+    // cycle's start + its start, and the schedule's bars end as tasks.csv says.
+    const tasks = readCsv(path.join(folder, 'tasks.csv'));
+    const mine = tasks.rows.filter((r) => r[0] === 'two_layer');
+    const starts = byTopic.get('/events').filter((e) => e.value.kind === 'task_start');
+    assert.equal(starts.length, mine.length);
+    const cycles = readCsv(path.join(folder, 'cycles.csv')).rows.filter((r) => r[0] === 'two_layer');
+    const schedule = byTopic.get('/schedule');
+    // The plan at the first cycle's start, then a message at each time a task started or ended.
+    const scheduleTimes = new Set(schedule.map((m) => m.t));
+    for (const e of byTopic.get('/events')) assert.ok(scheduleTimes.has(e.t), `a /schedule message at ${e.t} ns`);
+    const cycle1 = new Set(mine.filter((r) => r[1] === '1').map((r) => r[2]));
+    assert.deepEqual(new Set(schedule[0].value.tasks.map((k) => k.id)), cycle1, 'the plan holds every task of a cycle');
+    assert.ok(schedule[0].t === starts[0].t, 'the plan at the first task start');
+    const bars = new Map();
+    for (const { value } of schedule) for (const k of value.tasks) bars.set(`${k.id}@${k.start.toFixed(3)}`, k);
+    const starts0 = starts.map((e) => e.t);
+    for (const r of mine) {
+      const d = Number(r[5]) - Number(r[4]);
+      const bar = [...bars.values()].find((k) => k.id === r[2] && Math.abs(k.end - k.start - d) < 2e-3);
+      assert.ok(bar, `a bar for ${r[2]} lasting ${d} s`);
+    }
+    assert.equal(cycles.length, 2);
+    assert.ok(starts0.every((t, i) => i === 0 || t >= starts0[i - 1]));
+  } finally {
+    await fh.close();
+  }
+});

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include "tandem/app/cell_assembly_log.hpp"
 #include "tandem/app/cell_production_stage.hpp"
 #include "tandem/app/coaching_runner.hpp"
 #include "tandem/app/live_person_stage.hpp"
@@ -432,6 +433,13 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
             render_svg_plot({"Production: robot-person clearance (capsules, capped at 1 m)", "time [s]", "clearance [mm]", clearance, {}}));
   write_svg(r.folder / "reaction.svg",
             render_svg_plot({"Production: reaction rate (prediction) and path rate (1 full speed, 0 held)", "time [s]", "rate", rates, {}}));
+  // run.mcap: layer 1 + 2's production run when it ran, else the first.
+  if (!runs.empty()) {
+    const Production* logged = &runs.front();
+    for (const Production& pr : runs)
+      if (pr.method == "two_layer") logged = &pr;
+    write_cell_assembly_log(r.folder / "run.mcap", s, m, plan, logged->method, logged->cycles, *logged->trace, ds);
+  }
   write_summary(r);
 
   std::string table = fmt::format("{:<12} {:>6} {:>10} {:>11} {:>11} {:>8} {:>10} {:>10}\n", "method", "cycle", "time [s]",
@@ -452,7 +460,8 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
                       ca.teaching, teach.robot, ca.correction, cs.corrections.size(), ca.cycles, m.name, m.task_count(),
                       1e3 * ds, 1e3 * ca.replan.budget),
       "Files: taught_path.csv (the walk-through's recorded path), cycles.csv, tasks.csv (every task as run), "
-      "replans.csv, trace-<method>.csv (50 Hz), config.yaml, summary.json.",
+      "replans.csv, trace-<method>.csv (50 Hz), config.yaml, summary.json, run.mcap (layer 1 + 2's production: "
+      "clearance, schedule as run, task events; `tandem serve --replay`).",
       {{"Teaching and correction", "The taught path, the DMP the coaching tracks, and the path as executed with the correction; the tank's energy while the stiffness came back.", {"paths.svg", "tank.svg"}},
        {"Schedule as planned and as run", "Layer 1's plan of a cycle and the first cycle as run per method.", gantt},
        {"Production cycles", table, {}},

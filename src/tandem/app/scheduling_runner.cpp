@@ -11,6 +11,7 @@
 #include "tandem/app/run_folder.hpp"
 #include "tandem/app/run_log.hpp"
 #include "tandem/app/schedule_command.hpp"
+#include "tandem/app/schedule_log.hpp"
 #include "tandem/app/svg_plot.hpp"
 #include "tandem/scheduling/dispatcher.hpp"
 #include "tandem/scheduling/milp_scheduler.hpp"
@@ -21,49 +22,11 @@ using namespace scheduling;
 
 namespace {
 
-/// {"id", "worker", "start", "end"} of timed tasks (s).
-nlohmann::json schedule_tasks(const TaskModel& m, const std::vector<ExecutedTask>& tasks) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& t : tasks)
-    out.push_back({{"id", m.tasks[static_cast<std::size_t>(t.task)].name},
-                   {"worker", m.workers[static_cast<std::size_t>(t.worker)].name},
-                   {"start", t.start},
-                   {"end", t.end}});
-  return out;
-}
-
-/// The schedule as it stands at `now` in a simulated cycle: the tasks finished by then with
-/// their times, and the running ones with their planned end (start + the model's duration) and,
-/// for a person's task, OE-DTW's latest estimate of its end. The true end of a running task is
-/// not shown: the page sees what the coordinator knew.
-nlohmann::json schedule_at(const TaskModel& m, const CycleMetrics& cycle, double now) {
-  constexpr double kEps = 1e-9;
-  nlohmann::json out = nlohmann::json::array();
-  for (const auto& t : cycle.executed) {
-    if (t.start > now + kEps) continue;
-    nlohmann::json bar = {{"id", m.tasks[static_cast<std::size_t>(t.task)].name},
-                          {"worker", m.workers[static_cast<std::size_t>(t.worker)].name},
-                          {"start", t.start}};
-    if (t.end <= now + kEps) {
-      bar["end"] = t.end;
-    } else {
-      bar["end"] = t.start + m.duration(t.task, t.worker);
-      for (const EndEstimate& e : cycle.end_estimates)  // the latest estimate of this run of the task
-        if (e.t <= now + kEps && e.task == t.task && e.worker == t.worker && e.start == t.start)
-          bar["predicted_end"] = e.predicted_end;
-    }
-    out.push_back(std::move(bar));
-  }
-  return out;
-}
-
 /// run.mcap of a scheduling run: /schedule with the layer-1 plan at t = 0, then the two-layer
-/// simulated cycle 1 as it unfolds (schedule_at() at each task's start and end, and every
-/// `estimate_period` while OE-DTW updates a person's running task), and /events for each task's
-/// start and end.
+/// simulated cycle 1 as it unfolds with OE-DTW's end estimates, and /events for each task's
+/// start and end (schedule_log.hpp).
 void write_schedule_log(const std::filesystem::path& file, const Scenario& s, const TaskModel& m,
                         const Schedule& plan, const CycleMetrics* cycle) {
-  constexpr double estimate_period = 0.5;  // s: 2 Hz is enough to watch a predicted end move
   RunLog log;
   log.set_metadata("scenario", s.name);
   log.set_metadata("seed", std::to_string(s.cell.seed));
@@ -71,27 +34,7 @@ void write_schedule_log(const std::filesystem::path& file, const Scenario& s, co
   log.add_channel(log_channel(Topic::schedule));
   log.add_channel(log_channel(Topic::events));
   log.add(Topic::schedule, 0.0, {{"t", 0.0}, {"tasks", schedule_tasks(m, plan_bars(plan))}});
-  if (cycle != nullptr) {
-    std::vector<double> times;
-    for (const auto& t : cycle->executed) {
-      const std::string what = m.tasks[static_cast<std::size_t>(t.task)].name + " by " +
-                               m.workers[static_cast<std::size_t>(t.worker)].name + (t.failed ? " (failed)" : "");
-      log.add(Topic::events, t.start, event_message(t.start, "task_start", what));
-      log.add(Topic::events, t.end, event_message(t.end, "task_end", what));
-      times.push_back(t.start);
-      times.push_back(t.end);
-    }
-    double next_estimate = 0.0;
-    for (const EndEstimate& e : cycle->end_estimates)
-      if (e.t >= next_estimate) {
-        times.push_back(e.t);
-        next_estimate = e.t + estimate_period;
-      }
-    std::sort(times.begin(), times.end());
-    times.erase(std::unique(times.begin(), times.end()), times.end());
-    for (double t : times)
-      if (t > 0.0) log.add(Topic::schedule, t, {{"t", t}, {"tasks", schedule_at(m, *cycle, t)}});
-  }
+  if (cycle != nullptr) add_cycle_schedule(log, m, cycle->executed, cycle->end_estimates, 0.0, /*after_plan=*/true);
   log.write_mcap(file);
 }
 
