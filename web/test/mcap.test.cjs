@@ -18,11 +18,11 @@ const BIN = process.env.TANDEM_BINARY;
 const SRC = process.env.TANDEM_SOURCE_DIR;
 const OUT = path.join(process.env.TANDEM_NODE_OUT || path.join(require('node:os').tmpdir(), 'tandem-node'), 'mcap');
 
-function runScenario(scenarioFile, name) {
+function runScenario(scenarioFile, name, args = ['--duration', '4']) {
   const out = path.join(OUT, name);
   fs.rmSync(out, { recursive: true, force: true });
   fs.mkdirSync(out, { recursive: true });
-  execFileSync(BIN, ['run', scenarioFile, '--duration', '4', '--out', out, '--json'], { stdio: ['ignore', 'pipe', 'inherit'] });
+  execFileSync(BIN, ['run', scenarioFile, ...args, '--out', out, '--json'], { stdio: ['ignore', 'pipe', 'inherit'] });
   const folders = fs.readdirSync(out);
   assert.equal(folders.length, 1, `one run folder under ${out}`);
   return path.join(out, folders[0]);
@@ -234,11 +234,7 @@ test('demo run: run.mcap holds its signals, events and robot scene', async () =>
 });
 
 test('scheduling run: /schedule is the plan, then cycle 1 as run with OE-DTW end estimates', async () => {
-  const out = path.join(OUT, 'scheduling');
-  fs.rmSync(out, { recursive: true, force: true });
-  fs.mkdirSync(out, { recursive: true });
-  execFileSync(BIN, ['run', path.join(SRC, 'scenarios/scheduling-counterweight-line.yaml'), '--out', out, '--json'], { stdio: ['ignore', 'pipe', 'inherit'] });
-  const folder = path.join(out, fs.readdirSync(out)[0]);
+  const folder = runScenario(path.join(SRC, 'scenarios/scheduling-counterweight-line.yaml'), 'scheduling', []);
   const file = path.join(folder, 'run.mcap');
   const { fh, reader } = await openCounted(file);
   try {
@@ -281,13 +277,8 @@ test('scheduling run: /schedule is the plan, then cycle 1 as run with OE-DTW end
 });
 
 test('prediction closed-loop run: clearance, intention decisions and events of cbf+prediction', async () => {
-  const out = path.join(OUT, 'prediction-loop');
-  fs.rmSync(out, { recursive: true, force: true });
-  fs.mkdirSync(out, { recursive: true });
-  execFileSync(BIN, ['run', path.join(SRC, 'scenarios/prediction-closed-loop.yaml'), '--people', '1',
-                     '--configs', 'cbf+prediction', '--duration', '8', '--out', out, '--json'],
-               { stdio: ['ignore', 'pipe', 'inherit'] });
-  const folder = path.join(out, fs.readdirSync(out)[0]);
+  const folder = runScenario(path.join(SRC, 'scenarios/prediction-closed-loop.yaml'), 'prediction-loop',
+                             ['--people', '1', '--configs', 'cbf+prediction', '--duration', '8']);
   const { fh, reader } = await openCounted(path.join(folder, 'run.mcap'));
   try {
     const topics = [...reader.channelsById.values()].map((c) => c.topic).sort();
@@ -318,12 +309,7 @@ test('prediction closed-loop run: clearance, intention decisions and events of c
 });
 
 test('cell-assembly run: clearance and every production cycle as run (layer 1 + 2)', async () => {
-  const out = path.join(OUT, 'cell-assembly');
-  fs.rmSync(out, { recursive: true, force: true });
-  fs.mkdirSync(out, { recursive: true });
-  execFileSync(BIN, ['run', path.join(SRC, 'scenarios/cell-assembly-short.yaml'), '--out', out, '--json'],
-               { stdio: ['ignore', 'pipe', 'inherit'] });
-  const folder = path.join(out, fs.readdirSync(out)[0]);
+  const folder = runScenario(path.join(SRC, 'scenarios/cell-assembly-short.yaml'), 'cell-assembly', []);
   const { fh, reader } = await openCounted(path.join(folder, 'run.mcap'));
   try {
     const topics = [...reader.channelsById.values()].map((c) => c.topic).sort();

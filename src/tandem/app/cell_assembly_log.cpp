@@ -1,5 +1,7 @@
 #include "tandem/app/cell_assembly_log.hpp"
 
+#include <cmath>
+
 #include "tandem/app/log_channels.hpp"
 #include "tandem/app/run_log.hpp"
 #include "tandem/app/schedule_command.hpp"
@@ -21,13 +23,8 @@ std::uint64_t write_cell_assembly_log(const std::filesystem::path& file, const S
   const std::size_t t = trace.channel("t"), clearance = trace.channel("clearance_m"), rate = trace.channel("path_rate");
   for (std::size_t i = 0; i < trace.rows(); ++i) {
     const double time = trace.at(i, t);
-    log.add(Topic::safety_plot, time,
-            {{"t", csv_number(time)},
-             {"clearance_m", csv_number(trace.at(i, clearance))},
-             {"clearance_mujoco_m", nullptr},  // the cell's truth measures capsules only
-             {"d_s_m", csv_number(d_s)},
-             {"rate", csv_number(trace.at(i, rate))},
-             {"mode", nullptr}});
+    log.add(Topic::safety_plot, time,  // the cell's truth measures capsules only, and no mode
+            safety_plot_message(time, trace.at(i, clearance), NAN, d_s, trace.at(i, rate), NAN));
   }
   if (!cycles.empty()) {
     const double t0 = cycles.front().start;

@@ -169,6 +169,16 @@ json csv_number(double v) {
   return std::strtod(fmt::format("{:.9g}", v).c_str(), nullptr);
 }
 
+json safety_plot_message(double t_s, double clearance_m, double clearance_mujoco_m, double d_s_m, double rate,
+                         double mode) {
+  return {{"t", csv_number(t_s)},
+          {"clearance_m", csv_number(clearance_m)},
+          {"clearance_mujoco_m", csv_number(clearance_mujoco_m)},
+          {"d_s_m", csv_number(d_s_m)},
+          {"rate", csv_number(rate)},
+          {"mode", csv_number(mode)}};
+}
+
 json event_message(double t_s, const std::string& kind, const std::string& text) {
   // events.csv prints the time with 6 decimals.
   return {{"t", std::strtod(fmt::format("{:.6f}", t_s).c_str(), nullptr)}, {"kind", kind}, {"text", text}};

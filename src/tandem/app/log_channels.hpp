@@ -38,6 +38,11 @@ std::uint64_t log_time_ns(double t_s);
 /// CSV row hold the same number; NaN and infinities (CSV "nan") become null.
 nlohmann::json csv_number(double v);
 
+/// /plot/safety: {"t", "clearance_m", "clearance_mujoco_m", "d_s_m", "rate", "mode"} (s, m, m, m,
+/// [0, 1], SafetyMode as a number); NaN (a run without the column) becomes null.
+nlohmann::json safety_plot_message(double t_s, double clearance_m, double clearance_mujoco_m, double d_s_m,
+                                   double rate, double mode);
+
 /// /events: {"t", "kind", "text"}.
 nlohmann::json event_message(double t_s, const std::string& kind, const std::string& text);
 

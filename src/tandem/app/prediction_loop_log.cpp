@@ -1,5 +1,7 @@
 #include "tandem/app/prediction_loop_log.hpp"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "tandem/app/log_channels.hpp"
@@ -23,13 +25,8 @@ std::uint64_t write_prediction_loop_log(const std::filesystem::path& file, const
                     mujoco = trace.channel("clearance_mujoco_m"), rate = trace.channel("path_rate");
   for (std::size_t i = 0; i < trace.rows(); ++i) {
     const double time = trace.at(i, t);
-    log.add(Topic::safety_plot, time,
-            {{"t", csv_number(time)},
-             {"clearance_m", csv_number(trace.at(i, clearance))},
-             {"clearance_mujoco_m", csv_number(trace.at(i, mujoco))},
-             {"d_s_m", csv_number(d_s)},
-             {"rate", csv_number(trace.at(i, rate))},
-             {"mode", nullptr}});  // the loop's trace has no safety mode column
+    log.add(Topic::safety_plot, time,  // the loop's trace has no safety mode column
+            safety_plot_message(time, trace.at(i, clearance), trace.at(i, mujoco), d_s, trace.at(i, rate), NAN));
   }
   for (const PredictionEvent& e : events) {
     const std::string intention = prediction::to_string(e.intention), command = prediction::to_string(e.command);

@@ -327,12 +327,7 @@ class LiveSafetyTap {
     const runtime::Recorder& tr = trace_;
     const double time = tr.at(i, t_), m = tr.at(i, mode_);
     log_.add(Topic::safety_plot, time,
-             {{"t", csv_number(time)},
-              {"clearance_m", csv_number(tr.at(i, clearance_))},
-              {"clearance_mujoco_m", csv_number(tr.at(i, mujoco_))},
-              {"d_s_m", csv_number(d_s_)},
-              {"rate", csv_number(tr.at(i, rate_))},
-              {"mode", csv_number(m)}});
+             safety_plot_message(time, tr.at(i, clearance_), tr.at(i, mujoco_), d_s_, tr.at(i, rate_), m));
     if (m != previous_mode_ && std::isfinite(m))
       log_.add(Topic::events, time,
                event_message(time, "mode",
@@ -478,12 +473,7 @@ std::pair<std::uint64_t, double> write_safety_log(const std::filesystem::path& f
   for (std::size_t i = 0; i < trace.rows(); ++i) {
     const double time = trace.at(i, t), m = trace.at(i, mode);
     log.add(Topic::safety_plot, time,
-            {{"t", csv_number(time)},
-             {"clearance_m", csv_number(trace.at(i, clearance))},
-             {"clearance_mujoco_m", csv_number(trace.at(i, mujoco))},
-             {"d_s_m", csv_number(ds)},
-             {"rate", csv_number(trace.at(i, rate))},
-             {"mode", csv_number(m)}});
+            safety_plot_message(time, trace.at(i, clearance), trace.at(i, mujoco), ds, trace.at(i, rate), m));
     if (m != previous_mode && std::isfinite(m))
       log.add(Topic::events, time,
               event_message(time, "mode",
