@@ -239,9 +239,10 @@ LoaderSpec scenario_spec(const std::string& type) {
   LoaderSpec s;
   s.name = "scenario_" + type;
   s.seeds = shipped(model::data_dir() / "scenarios", type);
-  // Task models are named relative to the scenario's folder.
+  // Task models and a cell's phase scenarios are named relative to the scenario's folder.
   s.prepare = [](const fs::path& dir) {
     fs::create_directory_symlink(model::data_dir() / "scenarios" / "tasks", dir / "tasks");
+    fs::create_directory_symlink(model::data_dir() / "scenarios" / "cell-assembly", dir / "cell-assembly");
   };
   s.load = [](const fs::path&, const fs::path& file) { (void)app::load_scenario(file); };
   return s;
@@ -398,6 +399,8 @@ TEST(LoaderFuzz, ScenarioGuiding) { expect_clean(run_fuzz(scenario_spec("guiding
 TEST(LoaderFuzz, ScenarioScheduling) { expect_clean(run_fuzz(scenario_spec("scheduling"))); }
 TEST(LoaderFuzz, ScenarioCoaching) { expect_clean(run_fuzz(scenario_spec("coaching"))); }
 TEST(LoaderFuzz, ScenarioSafety) { expect_clean(run_fuzz(scenario_spec("safety"))); }
+TEST(LoaderFuzz, ScenarioPredictionLoop) { expect_clean(run_fuzz(scenario_spec("prediction_loop"))); }
+TEST(LoaderFuzz, ScenarioCellAssembly) { expect_clean(run_fuzz(scenario_spec("cell_assembly"))); }
 
 TEST(LoaderFuzz, RobotDescriptions) {
   LoaderSpec s;
