@@ -1,9 +1,9 @@
 # Reduced elevator-panel job for scenarios/cell-assembly.yaml (from tasks/elevator-panel.yaml,
 # thesis sec. 7.1.3 use case 2): one front panel per cycle, 7 tasks shared by the operator and
 # the UR5, with precedences. Stations (the operator's reach targets) are named in the scenario.
-# The operator's durations below are placeholders: the runner replaces them with the duration
-# of a reference execution of the task's script (sim::LivePerson), the robot's are the time its
-# path runs for the task at full rate. Cost factors and weights as elevator-panel.yaml.
+# The durations below are overwritten at load, by design: the operator's by the duration of a
+# reference execution of the task's script (sim::LivePerson), the robot's by the time its path
+# runs for the task at full rate. Cost factors and weights as elevator-panel.yaml.
 name: cell-assembly
 description: Reduced elevator car operating panel, 7 tasks, one operator and one UR5
 weights: {job_quality: 10, agent_capability: 10, economic_cost: 5, production_quality: 10}
