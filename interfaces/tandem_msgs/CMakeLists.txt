@@ -10,5 +10,6 @@ find_package(builtin_interfaces REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   msg/SkeletonFused.msg msg/BodyCapsules.msg msg/SafetyStatus.msg msg/IntentionDecision.msg
   msg/TaskEvent.msg msg/ScheduleEntry.msg msg/Schedule.msg msg/SimTick.msg
+  msg/CellReport.msg msg/SchedulerAnswer.msg
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs)
 ament_package()

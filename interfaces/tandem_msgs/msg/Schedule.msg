@@ -2,3 +2,6 @@
 std_msgs/Header header
 uint32 revision
 tandem_msgs/ScheduleEntry[] entries
+# the run's scheduling method and its production cycle, from 1
+string method
+uint32 cycle

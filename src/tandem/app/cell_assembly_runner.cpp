@@ -10,6 +10,7 @@
 
 #include "tandem/app/cell_assembly_log.hpp"
 #include "tandem/app/cell_production_stage.hpp"
+#include "tandem/app/cell_scheduler.hpp"
 #include "tandem/app/coaching_runner.hpp"
 #include "tandem/app/live_person_stage.hpp"
 #include "tandem/app/pick_place_source.hpp"
@@ -165,6 +166,41 @@ Method method_of(const std::string& name) {
 
 }  // namespace
 
+std::vector<std::unique_ptr<scheduling::OeDtw>> CellProductionPlan::predictors() const {
+  std::vector<std::unique_ptr<scheduling::OeDtw>> p;
+  for (std::size_t k = 0; k < hand.size(); ++k)
+    p.push_back(hand[k].size() >= 2 ? std::make_unique<scheduling::OeDtw>(hand[k], times[k]) : nullptr);
+  return p;
+}
+
+std::uint64_t cell_scheduler_seed(const Scenario& s) {
+  return static_cast<std::uint64_t>(s.cell.seed) * 7919u + 17u;
+}
+
+CellProductionPlan plan_cell_production(const Scenario& s) {
+  const CellAssemblyScenario& ca = s.cell_assembly;
+  const scheduling::TaskModel& file_model = *s.task_model;
+  CellProductionPlan pp;
+  pp.human = file_model.workers[0].kind == WorkerKind::human ? 0 : 1;
+  const SafetyCell cell_setup(s);
+  Reference ref = reference_executions(file_model, pp.human, ca, cell_setup.X_start.position, 1000 + s.cell.seed);
+  pp.model = file_model;  // the person's nominal durations: the reference's
+  scheduling::TaskModel& m = pp.model;
+  for (int i = 0; i < m.task_count(); ++i)
+    if (m.can_do(i, pp.human)) m.tasks[static_cast<std::size_t>(i)].options[static_cast<std::size_t>(pp.human)]->duration = ref.duration[static_cast<std::size_t>(i)];
+  scheduling::MilpParams mp;
+  mp.max_seconds = 1e6;  // the node limit decides: the plan is the same on any machine
+  mp.max_nodes = 100000;
+  pp.plan = scheduling::solve_schedule(m, {}, mp);
+  if (!pp.plan.feasible())
+    throw ConfigError(file_model.source_file, "tasks", m.name, "a task model layer 1 finds a plan for");
+  pp.hand = std::move(ref.hand);
+  pp.times = std::move(ref.times);
+  pp.period = s.safety.filter.period;
+  pp.latency = std::max(1, static_cast<int>(std::ceil(ca.replan.budget / pp.period)));
+  return pp;
+}
+
 RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
   const auto wall0 = std::chrono::steady_clock::now();
   const CellAssemblyScenario& ca = s.cell_assembly;
@@ -202,22 +238,13 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
   const CoachingRun coached = simulate_coaching(coach, false);
 
   // 3. Production.
-  const scheduling::TaskModel& file_model = *s.task_model;
-  const int human = file_model.workers[0].kind == WorkerKind::human ? 0 : 1;
+  const CellProductionPlan pp = plan_cell_production(s);
+  const scheduling::TaskModel& m = pp.model;
+  const scheduling::Schedule& plan = pp.plan;
   const SafetyCell cell_setup(s);
   const model::Kinematics& kin = cell_setup.kin;
-  const Reference ref = reference_executions(file_model, human, ca, cell_setup.X_start.position, 1000 + s.cell.seed);
-  scheduling::TaskModel m = file_model;  // the person's nominal durations: the reference's
-  for (int i = 0; i < m.task_count(); ++i)
-    if (m.can_do(i, human)) m.tasks[static_cast<std::size_t>(i)].options[static_cast<std::size_t>(human)]->duration = ref.duration[static_cast<std::size_t>(i)];
-  scheduling::MilpParams mp;
-  mp.max_seconds = 1e6;  // the node limit decides: the plan is the same on any machine
-  mp.max_nodes = 100000;
-  const scheduling::Schedule plan = scheduling::solve_schedule(m, {}, mp);
-  if (!plan.feasible())
-    throw ConfigError(file_model.source_file, "tasks", m.name, "a task model layer 1 finds a plan for");
-  const double period = sc.filter.period;
-  const int latency = std::max(1, static_cast<int>(std::ceil(ca.replan.budget / period)));
+  const double period = pp.period;
+  const int latency = pp.latency;
   const double ds = sc.filter.barriers.barrier.safety_distance;
   std::vector<Production> runs;
   for (const std::string& name : ca.methods) {
@@ -235,15 +262,14 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
     PickPlaceSource source(sc.path, cell_setup.X_start.orientation, period);
     SafetyStage safety(sc, SafetyMethod::cbf, kin, cell_setup.tool, source, tracked, person.body(), cell_setup.q_start);
     PredictionStage prediction(ca.prediction, source, safety, person.person().hand_joint(), nullptr);
-    std::vector<std::unique_ptr<scheduling::OeDtw>> predictors;
-    for (int i = 0; i < m.task_count(); ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      predictors.push_back(ref.hand[k].size() >= 2 ? std::make_unique<scheduling::OeDtw>(ref.hand[k], ref.times[k]) : nullptr);
-    }
-    CellProductionStage production(m, ca, method_of(name), plan, std::move(predictors),
-                                   person.person(), safety,
-                                   person.person().hand_joint(), source, prediction.rate(), rig.lane, period,
-                                   static_cast<std::uint64_t>(s.cell.seed) * 7919u + 17u);
+    std::vector<std::unique_ptr<scheduling::OeDtw>> predictors = pp.predictors();
+    const int method_index = static_cast<int>(&name - ca.methods.data());
+    CellScheduler scheduler(m, ca, method_of(name), method_index, plan, std::move(predictors), rig.lane,
+                            cell_scheduler_seed(s), o.cell_events);
+    InProcessSchedulerLink in_process(scheduler);
+    CellSchedulerLink& link = o.cell_scheduler ? *o.cell_scheduler : in_process;
+    CellProductionStage production(m, ca, plan, link, person.person(), safety, person.person().hand_joint(),
+                                   source, prediction.rate(), period, method_index, o.cell_events);
     PathRateGovernor governor(source, safety, sc.governor_start, sc.governor_stop, production.rate_limit());
     const double time_limit = (ca.max_cycle_factor + 1.0) * plan.makespan * ca.cycles + 30.0;
     CellTruth truth(kin, cell_setup.tool, rig.probe, person, production, source, prediction, ca.cycles, period, time_limit);

@@ -148,7 +148,9 @@ std::optional<nlohmann::json> wire_to_json(std::string_view type, const void* s)
     return json{{"header", j(m.header)},
                 {"task", str(m.task)},
                 {"worker", str(m.worker)},
-                {"kind", m.kind}};
+                {"kind", m.kind},
+                {"method", str(m.method)},
+                {"cycle", m.cycle}};
   }
   const auto entry = [](const tandem_msgs_msg_dds__ScheduleEntry_& e) {
     return json{
@@ -161,7 +163,8 @@ std::optional<nlohmann::json> wire_to_json(std::string_view type, const void* s)
     json entries = json::array();
     for (std::uint32_t i = 0; i < m.entries._length; ++i)
       entries.push_back(entry(m.entries._buffer[i]));
-    return json{{"header", j(m.header)}, {"revision", m.revision}, {"entries", entries}};
+    return json{{"header", j(m.header)}, {"revision", m.revision}, {"entries", entries},
+                {"method", str(m.method)},         {"cycle", m.cycle}};
   }
   return std::nullopt;
 }

@@ -1,6 +1,7 @@
 #include "tandem/app/dds_run.hpp"
 
 #include <chrono>
+#include <iostream>
 #include <stdexcept>
 #include <thread>
 
@@ -36,14 +37,39 @@ runtime::CellStatePublisherParams publisher_params(const Scenario& s, const DdsR
 }
 }  // namespace
 
+std::unique_ptr<runtime::CellEventPublisher> make_cell_event_publisher(const runtime::DdsParticipant& participant,
+                                                                       const Scenario& s, double lease) {
+  runtime::CellEventPublisherParams p;
+  if (s.task_model) {
+    for (const auto& t : s.task_model->tasks) p.tasks.push_back(t.name);
+    for (const auto& w : s.task_model->workers) p.workers.push_back(w.name);
+  }
+  p.methods = s.cell_assembly.methods;
+  p.lease = lease;
+  return std::make_unique<runtime::CellEventPublisher>(participant, p);
+}
+
 DdsRunPublisher::DdsRunPublisher(const Scenario& s, const DdsRunOptions& o)
     : participant_(dds_params(s, o)),
       kin_(s.robot_description, flange_to_tcp(s)),
       publisher_(participant_, publisher_params(s, o)),
       tap_(publisher_, o.rate, &kin_),
+      events_(s.type == "cell_assembly" ? make_cell_event_publisher(participant_, s, o.lease) : nullptr),
       rate_(o.rate),
+      linger_(o.linger),
       wait_readers_(o.wait_readers),
       wait_timeout_(o.wait_timeout) {}
+
+void DdsRunPublisher::stop() {
+  publisher_.stop();
+  if (events_) events_->stop();
+}
+
+void DdsRunPublisher::linger() const {
+  if (!(linger_ > 0.0)) return;
+  std::cerr << fmt::format("dds: lingering {:g} s", linger_) << std::endl;
+  std::this_thread::sleep_for(std::chrono::duration<double>(linger_));
+}
 
 void DdsRunPublisher::wait_for_readers() const {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_timeout_);
@@ -57,9 +83,16 @@ void DdsRunPublisher::wait_for_readers() const {
 }
 
 nlohmann::json DdsRunPublisher::summary() const {
-  return {{"domain", participant_.domain_id()},     {"rate_hz", rate_},
-          {"states_pushed", publisher_.pushed()},   {"states_published", publisher_.published()},
-          {"states_dropped", publisher_.dropped()}, {"write_errors", publisher_.write_errors()}};
+  nlohmann::json j = {{"domain", participant_.domain_id()},     {"rate_hz", rate_},
+                      {"states_pushed", publisher_.pushed()},   {"states_published", publisher_.published()},
+                      {"states_dropped", publisher_.dropped()}, {"write_errors", publisher_.write_errors()}};
+  if (events_) {
+    j["events"] = events_->events_published();
+    j["schedules"] = events_->schedules_published();
+    j["event_drops"] = events_->dropped();
+    j["write_errors"] = publisher_.write_errors() + events_->write_errors();
+  }
+  return j;
 }
 
 }  // namespace tandem::app

@@ -75,6 +75,7 @@ int run_one(const std::filesystem::path& file, const CommonRunFlags& f) {
   if (f.dds.enabled) {
     dds.emplace(s, f.dds);
     o.stages_after.push_back(&dds->tap());
+    o.cell_events = dds->events();
     dds->wait_for_readers();
   }
   std::string live_stats;
@@ -100,6 +101,7 @@ int run_one(const std::filesystem::path& file, const CommonRunFlags& f) {
     if (dds) std::cout << "  dds: " << dds->summary().dump() << std::endl;
   }
   if (!live_stats.empty()) std::cout << live_stats << std::endl;
+  if (dds) dds->linger();  // after the output: a reader started on it joins late
   return r.passed() ? kOk : kChecksFailed;
 }
 
@@ -273,6 +275,10 @@ int main(int argc, char** argv) {
                   "wait until N readers of rt/joint_states have matched before the run starts (at most 10 s)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1000));
+  run->add_option("--dds-linger", run_flags.dds.linger,
+                  "keep the writers S s after the run (a late reader still gets the transient-local\n"
+                  "rt/tandem/events and rt/tandem/schedule of a cell-assembly run)")
+      ->check(CLI::Range(0.0, 600.0));
   run->add_option("--dds-config", run_flags.dds.config,
                   "Cyclone DDS XML configuration (default: CYCLONEDDS_URI, else the shipped loopback one)");
   run->add_option("--configs", run_flags.configs,

@@ -16,11 +16,13 @@ namespace tandem::runtime {
 class Stage;
 class LogSink;
 class JitterHistogram;
+class CellEventPublisher;
 }
 
 namespace tandem::app {
 
 class SafetyTrackingSource;
+class CellSchedulerLink;
 
 struct RunOptions {
   std::filesystem::path runs_root = "runs";
@@ -54,6 +56,12 @@ struct RunOptions {
   /// Safety scenarios: every run paced to this x real time (0: as fast as it can; --live's
   /// run takes live_pace).
   double pace = 0.0;
+  /// Cell-assembly scenarios: the task events (cell side) and the schedules in force (scheduler
+  /// side) go to this publisher (rt/tandem/events, rt/tandem/schedule). Not owned; null: none.
+  runtime::CellEventPublisher* cell_events = nullptr;
+  /// Cell-assembly scenarios: the scheduler behind this link instead of the in-process one
+  /// (`tandem node control` with `tandem node scheduler`). Not owned; null: in-process.
+  CellSchedulerLink* cell_scheduler = nullptr;
 };
 
 struct MetricValue {

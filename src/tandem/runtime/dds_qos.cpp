@@ -19,6 +19,11 @@ DdsQos::DdsQos(const DdsQosSpec& spec) : q_(dds_create_qos()) {
                               ? DDS_DURABILITY_TRANSIENT_LOCAL
                               : DDS_DURABILITY_VOLATILE);
   dds_qset_history(q_, DDS_HISTORY_KEEP_LAST, spec.depth);
+  // What a late reader of a transient-local writer gets is Cyclone's durability-service history
+  // (keep last 1 by default), not the writer's history: the same depth.
+  if (spec.durability == DdsDurability::transient_local)
+    dds_qset_durability_service(q_, 0, DDS_HISTORY_KEEP_LAST, spec.depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   if (spec.lease > 0.0)
     dds_qset_liveliness(q_, DDS_LIVELINESS_AUTOMATIC,
                         static_cast<dds_duration_t>(spec.lease * 1e9));

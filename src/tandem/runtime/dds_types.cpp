@@ -12,8 +12,8 @@
 namespace tandem::runtime {
 
 namespace {
-const std::array<const dds_topic_descriptor_t*, 18>& wire_types() {
-  static const std::array<const dds_topic_descriptor_t*, 18> t = {
+const std::array<const dds_topic_descriptor_t*, 20>& wire_types() {
+  static const std::array<const dds_topic_descriptor_t*, 20> t = {
       &builtin_interfaces_msg_dds__Time__desc,     &std_msgs_msg_dds__Header__desc,
       &geometry_msgs_msg_dds__WrenchStamped__desc, &geometry_msgs_msg_dds__PoseStamped__desc,
       &geometry_msgs_msg_dds__TwistStamped__desc,  &geometry_msgs_msg_dds__Wrench__desc,
@@ -23,6 +23,7 @@ const std::array<const dds_topic_descriptor_t*, 18>& wire_types() {
       &tandem_msgs_msg_dds__SafetyStatus__desc,    &tandem_msgs_msg_dds__IntentionDecision__desc,
       &tandem_msgs_msg_dds__TaskEvent__desc,       &tandem_msgs_msg_dds__ScheduleEntry__desc,
       &tandem_msgs_msg_dds__Schedule__desc,        &tandem_msgs_msg_dds__SimTick__desc,
+      &tandem_msgs_msg_dds__CellReport__desc,      &tandem_msgs_msg_dds__SchedulerAnswer__desc,
   };
   return t;
 }
