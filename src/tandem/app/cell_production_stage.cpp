@@ -198,13 +198,14 @@ void CellProductionStage::update(runtime::Cycle& c) noexcept {
   }
   r.person_idle = person_.idle();
   r.timeout = now - cycle_start_ > ca_.max_cycle_factor * makespan_;
-  // The scheduler's step changes nothing in a period with nothing to report, both workers busy
-  // (or the person gone) and no re-plan due: only the other periods are asked.
+  // The scheduler's step changes nothing in a period with nothing to report, the person's rest
+  // unchanged, and not the period it named (CellScheduler::step sets next_index): only the other
+  // periods are asked.
   const bool ask = r.begin || r.person_left || r.person_finished || r.robot_finished || r.sample ||
-                   r.timeout || robot_task_ < 0 || (!gone_ && person_task_ < 0 && r.person_idle) ||
-                   c.index >= next_index_;
+                   r.timeout || r.person_idle != reported_idle_ || c.index >= next_index_;
   if (ask) {
     ++exchanges_;
+    reported_idle_ = r.person_idle;
     if (!link_.exchange(r, answer_)) {
       link_failed_ = true;
       limit_ = 0.0;

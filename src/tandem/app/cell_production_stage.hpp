@@ -100,7 +100,7 @@ class CellProductionStage : public runtime::Stage {
   std::vector<CellReplan> replans_;
   int person_task_ = -1, robot_task_ = -1;
   bool robot_out_of_order_ = false, human_out_of_order_ = false;
-  bool started_ = false, gone_ = false, link_failed_ = false;
+  bool started_ = false, gone_ = false, link_failed_ = false, reported_idle_ = false;
   double cycle_start_ = 0.0, production_start_ = 0.0, limit_ = 0.0;
   double robot_progress_ = 0.0, robot_busy_ = 0.0, human_busy_ = 0.0, next_sample_ = 0.0;
   double human_start_ = 0.0, robot_start_ = 0.0, human_nominal_ = 0.0, robot_nominal_ = 0.0;

@@ -130,13 +130,24 @@ void CellScheduler::step(const CellReport& r, CellAnswer& a) noexcept {
     ++done_cycles_;
     if (!done()) begin_cycle(now);
   }
-  // When the cell must ask even with nothing to report: the lane's job due, or a request the
-  // lane refused (retried each period).
-  if (lane_.mode() == runtime::WorkerLane::Mode::thread && (job_.busy() || job_posted_))
+  // When the cell must ask even with nothing to report. After a period in which something
+  // came in or went out: the next one (the state moved after the person's dispatch was decided).
+  // A worker idle whose dispatch depends on the time: every period (the robot in two_layer,
+  // dispatch_robot_task's gap; everyone in greedy). A person's dispatch does not (the queue's
+  // front when ready): only a report or a change of person_idle moves it. The lane's job due,
+  // or a request not yet on the lane: then.
+  const bool active = r.begin || r.person_left || r.person_finished || r.robot_finished || r.sample ||
+                      r.timeout || a.sample_ok || a.person_task >= 0 || a.robot_task >= 0 || a.replan ||
+                      a.cycle_ended;
+  const bool timed = coord_.method() != scheduling::Method::static_plan &&
+                     coord_.running(robot_).task < 0 && coord_.present(robot_);
+  const bool greedy_person = coord_.method() == scheduling::Method::greedy && !gone_ &&
+                             coord_.running(human_).task < 0 && r.person_idle;
+  if (active || timed || greedy_person || coord_.replan_requested()) {
     a.next_index = r.index + 1;
-  else if (job_.busy() || job_posted_)
-    a.next_index = job_ready_;
-  if (coord_.replan_requested()) a.next_index = r.index + 1;
+  } else if (job_.busy() || job_posted_) {
+    a.next_index = lane_.mode() == runtime::WorkerLane::Mode::thread ? r.index + 1 : job_ready_;
+  }
 }
 
 }  // namespace tandem::app

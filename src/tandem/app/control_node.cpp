@@ -5,16 +5,44 @@
 #include <stdexcept>
 
 #include "tandem/app/dds_run.hpp"
+#include "tandem/app/scheduler_link.hpp"
 #include "tandem/app/tracking_link.hpp"
 #include "tandem/core/config.hpp"
 
 namespace tandem::app {
 
+namespace {
+
+/// The assembly cell: everything but layers 1 and 2, which the scheduler node answers for.
+ControlNodeResult run_cell_control_node(const Scenario& s, RunOptions o, const NodeOptions& n) {
+  if (!n.lockstep)
+    throw ConfigError("tandem node control", "--lockstep", "off",
+                      "--lockstep for a cell_assembly scenario (its real-time node is not built yet)");
+  const runtime::DdsParticipant participant(node_dds_params(n));
+  SchedulerNodeLink link(participant, n, s.cell.seed);
+  auto events = make_cell_event_publisher(participant, s, n.lease, true, false);
+  link.wait_for_scheduler();
+  o.cell_scheduler = &link;
+  o.cell_events = events.get();
+  ControlNodeResult r;
+  r.run = run_scenario(s, o);
+  events->stop();
+  link.end();
+  r.node = link.summary();
+  r.node["events"] = events->events_published();
+  std::ofstream(r.run.folder / "node.json") << r.node.dump(2) << "\n";
+  if (link.failed()) throw std::runtime_error(link.failure());
+  return r;
+}
+
+}  // namespace
+
 ControlNodeResult run_control_node(const Scenario& s, RunOptions o, const NodeOptions& n) {
   check(n);
+  if (s.type == "cell_assembly") return run_cell_control_node(s, std::move(o), n);
   if (s.type != "safety")
     throw ConfigError(s.source_file.string(), "type", s.type,
-                      "a safety scenario (tandem node runs the safety cell)");
+                      "a safety or cell_assembly scenario (tandem node runs the safety cell or the assembly cell)");
   const runtime::DdsParticipant participant(node_dds_params(n));
   TrackingLink link(participant, s.safety, n);
   std::optional<DdsRunPublisher> state;

@@ -38,7 +38,8 @@ runtime::CellStatePublisherParams publisher_params(const Scenario& s, const DdsR
 }  // namespace
 
 std::unique_ptr<runtime::CellEventPublisher> make_cell_event_publisher(const runtime::DdsParticipant& participant,
-                                                                       const Scenario& s, double lease) {
+                                                                       const Scenario& s, double lease,
+                                                                       bool events, bool schedules) {
   runtime::CellEventPublisherParams p;
   if (s.task_model) {
     for (const auto& t : s.task_model->tasks) p.tasks.push_back(t.name);
@@ -46,6 +47,8 @@ std::unique_ptr<runtime::CellEventPublisher> make_cell_event_publisher(const run
   }
   p.methods = s.cell_assembly.methods;
   p.lease = lease;
+  p.events = events;
+  p.schedules = schedules;
   return std::make_unique<runtime::CellEventPublisher>(participant, p);
 }
 

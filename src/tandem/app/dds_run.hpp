@@ -40,7 +40,8 @@ struct DdsRunOptions {
 /// The publisher of a cell-assembly scenario's task events and schedules, with its model's task
 /// and worker names and its methods.
 std::unique_ptr<runtime::CellEventPublisher> make_cell_event_publisher(const runtime::DdsParticipant& participant,
-                                                                       const Scenario& s, double lease = 0.0);
+                                                                       const Scenario& s, double lease = 0.0,
+                                                                       bool events = true, bool schedules = true);
 
 class DdsRunPublisher {
  public:

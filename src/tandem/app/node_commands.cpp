@@ -7,6 +7,7 @@
 
 #include "tandem/app/control_node.hpp"
 #include "tandem/app/monitor_node.hpp"
+#include "tandem/app/scheduler_node.hpp"
 #include "tandem/app/tracking_node.hpp"
 
 namespace tandem::app {
@@ -18,6 +19,7 @@ struct NodeCli {
   CLI::App* tracking = nullptr;
   CLI::App* control = nullptr;
   CLI::App* monitor = nullptr;
+  CLI::App* scheduler = nullptr;
   MonitorOptions monitor_options;
   std::string scenario;
   std::optional<int> seed;
@@ -32,7 +34,9 @@ NodeCli& node_cli() {
 }
 
 void add_node_flags(CLI::App* cmd, NodeCli& c) {
-  cmd->add_option("scenario", c.scenario, "a safety scenario file (see scenarios/)")
+  cmd->add_option("scenario", c.scenario,
+                  "a safety scenario file (tracking, control), or a cell_assembly one (control,\n"
+                  "scheduler; see scenarios/)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--seed", c.seed, "override the scenario's seed (its first person)");
@@ -78,6 +82,12 @@ int run_control(const NodeCli& c) {
   return r.run.passed() ? 0 : 1;
 }
 
+int run_scheduler(const NodeCli& c) {
+  RunOptions o;
+  const Scenario s = load_for_node(c, o);
+  return run_scheduler_node(s, c.options, std::cerr);
+}
+
 int run_tracking(const NodeCli& c) {
   RunOptions o;
   const Scenario s = load_for_node(c, o);
@@ -99,8 +109,13 @@ void add_node_commands(CLI::App& cli) {
       "control",
       "the robot, the path and the safety layer with the tracking node's capsules; writes the\n"
       "run folder");
+  c.scheduler = c.node->add_subcommand(
+      "scheduler",
+      "the assembly cell's layers 1 and 2 (dispatch, OE-DTW, re-plans): answers the control\n"
+      "node's rt/tandem/cell_report, publishes rt/tandem/schedule");
   add_node_flags(c.tracking, c);
   add_node_flags(c.control, c);
+  add_node_flags(c.scheduler, c);
   c.control->add_option("--out", c.out, "folder under which the run folder is created")
       ->capture_default_str();
   c.control->add_option("--duration", c.duration, "override the scenario's duration, s");
@@ -124,6 +139,7 @@ std::optional<int> run_node_command() {
   NodeCli& c = node_cli();
   if (c.node == nullptr || !*c.node) return std::nullopt;
   if (*c.tracking) return run_tracking(c);
+  if (*c.scheduler) return run_scheduler(c);
   if (*c.monitor) return run_monitor_node(c.options, c.monitor_options, std::cout);
   return run_control(c);
 }

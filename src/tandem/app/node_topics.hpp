@@ -19,6 +19,10 @@ inline constexpr const char* kNodeCapsulesTopic = "rt/tandem/body_capsules";
 inline constexpr const char* kNodeTrueRadiiTopic = "rt/tandem/body_capsules_true_radii";
 inline constexpr const char* kNodeTickTopic = "rt/tandem/sim_tick";
 inline constexpr const char* kNodeBaseFrame = "base_link";
+/// The assembly cell's control node (the cell) and scheduler node, lock-step: a report per
+/// period that needs the scheduler, its answer (tandem_msgs/CellReport, SchedulerAnswer).
+inline constexpr const char* kNodeCellReportTopic = "rt/tandem/cell_report";
+inline constexpr const char* kNodeSchedulerAnswerTopic = "rt/tandem/scheduler_answer";
 
 /// What both nodes are told on the command line.
 struct NodeOptions {

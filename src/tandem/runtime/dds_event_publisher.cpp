@@ -14,13 +14,15 @@ DdsQosSpec with_lease(DdsQosSpec q, double lease) {
 CellEventPublisher::CellEventPublisher(const DdsParticipant& participant,
                                        const CellEventPublisherParams& p)
     : p_(p),
-      event_writer_(participant, tandem_msgs_msg_dds__TaskEvent__desc, kEventsTopic,
-                    with_lease(DdsQosSpec::event(p.event_depth), p.lease)),
-      schedule_writer_(participant, tandem_msgs_msg_dds__Schedule__desc, kScheduleTopic,
-                       with_lease(DdsQosSpec::event(p.schedule_depth), p.lease)),
       event_ring_(p.queue),
       schedule_ring_(p.queue),
       entries_(ScheduleRecord::kMaxEntries) {
+  if (p.events)
+    event_writer_ = std::make_unique<DdsWriter>(participant, tandem_msgs_msg_dds__TaskEvent__desc,
+                                                kEventsTopic, with_lease(DdsQosSpec::event(p.event_depth), p.lease));
+  if (p.schedules)
+    schedule_writer_ = std::make_unique<DdsWriter>(participant, tandem_msgs_msg_dds__Schedule__desc, kScheduleTopic,
+                                                   with_lease(DdsQosSpec::event(p.schedule_depth), p.lease));
   thread_ = std::thread([this] { run(); });
 }
 
@@ -34,6 +36,7 @@ bool CellEventPublisher::push(const TaskEventRecord& e) noexcept {
   const auto in = [](int i, const std::vector<std::string>& v) {
     return i >= -1 && i < static_cast<int>(v.size());
   };
+  if (!event_writer_) return false;  // not this process's to publish
   if (!in(e.task, p_.tasks) || !in(e.worker, p_.workers) || e.method < 0 ||
       e.method >= static_cast<int>(p_.methods.size())) {
     bad_.fetch_add(1, std::memory_order_relaxed);
@@ -46,6 +49,7 @@ bool CellEventPublisher::push(const TaskEventRecord& e) noexcept {
 }
 
 bool CellEventPublisher::push(const ScheduleRecord& s) noexcept {
+  if (!schedule_writer_) return false;
   if (s.count < 0 || s.count > ScheduleRecord::kMaxEntries || s.method < 0 ||
       s.method >= static_cast<int>(p_.methods.size())) {
     bad_.fetch_add(1, std::memory_order_relaxed);
@@ -80,7 +84,7 @@ void CellEventPublisher::publish(const TaskEventRecord& e) noexcept {
   m.kind = static_cast<std::uint8_t>(e.kind);
   m.method = const_cast<char*>(name(p_.methods, e.method));
   m.cycle = static_cast<std::uint32_t>(e.cycle);
-  if (!event_writer_.write(&m)) errors_.fetch_add(1, std::memory_order_relaxed);
+  if (!event_writer_->write(&m)) errors_.fetch_add(1, std::memory_order_relaxed);
   events_.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -102,7 +106,7 @@ void CellEventPublisher::publish(const ScheduleRecord& s) noexcept {
   m.entries._release = false;
   m.method = const_cast<char*>(name(p_.methods, s.method));
   m.cycle = static_cast<std::uint32_t>(s.cycle);
-  if (!schedule_writer_.write(&m)) errors_.fetch_add(1, std::memory_order_relaxed);
+  if (!schedule_writer_->write(&m)) errors_.fetch_add(1, std::memory_order_relaxed);
   schedules_.fetch_add(1, std::memory_order_relaxed);
 }
 

@@ -10,6 +10,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -54,6 +55,9 @@ struct CellEventPublisherParams {
   int event_depth = 64;     ///< events a late reader gets (transient local, keep last)
   int schedule_depth = 1;   ///< schedules a late reader gets: the one in force
   double lease = 0.0;       ///< s, the writers' liveliness lease (0: infinite)
+  /// Which writers to create: a process of the split cell writes one of the two (the control
+  /// node the events, the scheduler node the schedules).
+  bool events = true, schedules = true;
 };
 
 class CellEventPublisher {
@@ -77,8 +81,9 @@ class CellEventPublisher {
   std::uint64_t schedules_published() const noexcept { return schedules_.load(std::memory_order_relaxed); }
   std::uint64_t dropped() const noexcept;
   std::uint64_t write_errors() const noexcept { return errors_.load(std::memory_order_relaxed); }
-  const DdsWriter& event_writer() const noexcept { return event_writer_; }
-  const DdsWriter& schedule_writer() const noexcept { return schedule_writer_; }
+  /// Null when not asked for (CellEventPublisherParams::events, schedules).
+  const DdsWriter* event_writer() const noexcept { return event_writer_.get(); }
+  const DdsWriter* schedule_writer() const noexcept { return schedule_writer_.get(); }
 
  private:
   void run();
@@ -87,7 +92,7 @@ class CellEventPublisher {
   const char* name(const std::vector<std::string>& names, int i) const noexcept;
 
   CellEventPublisherParams p_;
-  DdsWriter event_writer_, schedule_writer_;
+  std::unique_ptr<DdsWriter> event_writer_, schedule_writer_;
   SpscRing<TaskEventRecord> event_ring_;
   SpscRing<ScheduleRecord> schedule_ring_;
   std::vector<tandem_msgs_msg_dds__ScheduleEntry_> entries_;  // sized for kMaxEntries (thread)
