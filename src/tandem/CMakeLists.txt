@@ -165,6 +165,10 @@ endif()
 if(TEST node.node-faults)
   set_tests_properties(node.node-faults PROPERTIES RUN_SERIAL TRUE)
 endif()
+# Likewise the assembly cell's scheduler node killed and restarted (wall-time paced, a lease).
+if(TEST node.cell-node-faults)
+  set_tests_properties(node.cell-node-faults PROPERTIES RUN_SERIAL TRUE)
+endif()
 
 # The sanitizer stage of CI (Makefile: test-sanitize-ci) builds the algorithm, simulation and
 # runtime modules' tests. One target that depends on them all: `cmake --build --target a b c`

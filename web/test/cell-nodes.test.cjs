@@ -68,11 +68,10 @@ test("control + scheduler nodes in lock-step give the in-process run, seed for s
               `answer wait mean ${result.node.answer_wait_mean_ms.toFixed(3)} ms, max ${result.node.answer_wait_max_ms.toFixed(1)} ms`);
 });
 
-test("bad input: a scheduler for a safety scenario, a node of the cell without --lockstep: exit 2 with one line", () => {
+test("bad input: a scheduler for a safety scenario, a pace of 0: exit 2 with one line", () => {
   const cases = [
     [["node", "scheduler", path.join(SRC, "tests", "nodes", "safety-two-nodes.yaml"), "--lockstep"], /type.*cell_assembly/],
-    [["node", "scheduler", SCENARIO], /--lockstep/],
-    [["node", "control", SCENARIO], /--lockstep/],
+    [["node", "control", SCENARIO, "--pace", "0"], /--pace/],
   ];
   for (const [args, re] of cases) {
     const r = spawnSync(BIN, [...args, "--domain", DOMAIN], { encoding: "utf8" });

@@ -18,3 +18,15 @@ bool person_idle
 bool timeout
 # the control node is done: the scheduler node exits
 bool end
+# real time: the cell's state for a scheduler that (re)started: the cycle (0-based), its start
+# (s), the tasks done in it in order with their workers, the running ones (-1: none) and starts
+bool resync
+uint32 cycle
+float64 cycle_start
+bool person_gone
+int32 person_task
+float64 person_start
+int32 robot_task
+float64 robot_start
+int32[] done_tasks
+int32[] done_workers

@@ -1,6 +1,8 @@
 # Lock-step, `tandem node scheduler` to `tandem node control`: the answer to one CellReport.
 int64 index
 uint32 run
+# the report had a hand sample; OE-DTW took it
+bool sampled
 bool sample_ok
 # s, the person's task's predicted end (when sample_ok)
 float64 predicted_end

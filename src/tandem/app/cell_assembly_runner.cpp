@@ -278,7 +278,7 @@ RunResult run_cell_assembly(const Scenario& s, const RunOptions& o) {
     const double expected = 1.3 * plan.makespan * ca.cycles + 3.0;
     run_with_progress(rig, cell_setup.q_start, fmt::format("{} {} cycles", s.name, name), o.progress, expected,
                       std::numeric_limits<long>::max(),
-                      [&] { return production.done() || !(cell.time() < time_limit); });
+                      [&] { return production.done() || !(cell.time() < time_limit); }, 200, o.pace);
     Production pr;
     pr.method = name;
     pr.cycles = production.cycles();

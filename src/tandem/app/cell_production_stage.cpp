@@ -94,7 +94,7 @@ void CellProductionStage::finish_person_task(double now) noexcept {
 }
 
 void CellProductionStage::apply(const CellAnswer& a, double now) {
-  if (report_.sample) {
+  if (a.sampled) {
     if (a.sample_ok) {
       if (task_samples_.size() < task_samples_.capacity())
         task_samples_.push_back({now - human_start_, a.predicted_end, human_start_ + human_nominal_});
@@ -109,7 +109,12 @@ void CellProductionStage::apply(const CellAnswer& a, double now) {
     }
     if (replans_.size() < replans_.capacity()) replans_.push_back(a.replan_record);
   }
-  if (a.person_task >= 0) {
+  // A dispatch to a worker that is busy cannot be (in-process and lock-step it never comes; in
+  // real time a scheduler that took the cell's state twice might send it): ignored, counted.
+  if ((a.person_task >= 0 && person_task_ >= 0) || (a.robot_task >= 0 && robot_task_ >= 0)) {
+    ++ignored_;
+  }
+  if (a.person_task >= 0 && person_task_ < 0) {
     if (a.person_out_of_plan) ++out_of_plan_;
     if (a.person_out_of_order) ++out_of_order_;
     person_task_ = a.person_task;
@@ -122,7 +127,7 @@ void CellProductionStage::apply(const CellAnswer& a, double now) {
     // The simulated person's side: its script grows (LivePerson is simulator code).
     person_.append_script(ca_.scripts[static_cast<std::size_t>(a.person_task)], "cell_assembly.scripts");
   }
-  if (a.robot_task >= 0) {
+  if (a.robot_task >= 0 && robot_task_ < 0) {
     if (a.robot_out_of_order) ++out_of_order_;
     robot_task_ = a.robot_task;
     robot_start_ = now;
@@ -136,6 +141,26 @@ void CellProductionStage::apply(const CellAnswer& a, double now) {
     if (!done()) begin_cycle(now);
   }
   next_index_ = a.next_index;
+}
+
+void CellProductionStage::fill_resync(CellReport& r) noexcept {
+  // What happened this period is in the state itself: the flags would count it twice.
+  r.person_left = r.person_finished = r.robot_finished = false;
+  r.resync = true;
+  r.cycle = done_cycles_;
+  r.cycle_start = cycle_start_;
+  r.person_gone = gone_;
+  r.person_task = person_task_;
+  r.person_start = human_start_;
+  r.robot_task = robot_task_;
+  r.robot_start = robot_start_;
+  r.done_count = 0;
+  for (const scheduling::ExecutedTask& e : current().executed)
+    if (!e.failed && r.done_count < CellReport::kMaxDone) {
+      r.done_task[static_cast<std::size_t>(r.done_count)] = e.task;
+      r.done_worker[static_cast<std::size_t>(r.done_count++)] = e.worker;
+    }
+  ++resyncs_;
 }
 
 void CellProductionStage::update(runtime::Cycle& c) noexcept {
@@ -152,6 +177,12 @@ void CellProductionStage::update(runtime::Cycle& c) noexcept {
     r.begin = true;
   }
   if (done() || link_failed_) {
+    limit_ = 0.0;
+    return;
+  }
+  // Real time: the answers to earlier reports.
+  while (link_.poll(answer_)) apply(answer_, now);
+  if (done()) {
     limit_ = 0.0;
     return;
   }
@@ -203,15 +234,19 @@ void CellProductionStage::update(runtime::Cycle& c) noexcept {
   // periods are asked.
   const bool ask = r.begin || r.person_left || r.person_finished || r.robot_finished || r.sample ||
                    r.timeout || r.person_idle != reported_idle_ || c.index >= next_index_;
-  if (ask) {
+  // A scheduler that (re)started gets the cell's state with this report (real time).
+  const bool resync = link_.resync_wanted(now);
+  if (resync) fill_resync(r);
+  if (ask || resync) {
     ++exchanges_;
     reported_idle_ = r.person_idle;
-    if (!link_.exchange(r, answer_)) {
+    if (link_.exchange(r, answer_)) {
+      apply(answer_, now);
+    } else if (link_.failed()) {
       link_failed_ = true;
       limit_ = 0.0;
       return;
     }
-    apply(answer_, now);
   }
   const double reaction = reaction_ ? std::min(1.0, *reaction_) : 1.0;
   limit_ = robot_task_ >= 0 ? reaction : 0.0;

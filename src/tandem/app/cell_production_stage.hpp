@@ -69,6 +69,10 @@ class CellProductionStage : public runtime::Stage {
   int out_of_plan() const noexcept { return out_of_plan_; }
   /// Periods in which the cell asked the scheduler.
   long exchanges() const noexcept { return exchanges_; }
+  /// Reports that carried the cell's state to a (re)started scheduler (real time).
+  long resyncs() const noexcept { return resyncs_; }
+  /// Dispatches to a busy worker, ignored (real time only).
+  long ignored_dispatches() const noexcept { return ignored_; }
 
  private:
   void begin_cycle(double now) noexcept;
@@ -77,6 +81,7 @@ class CellProductionStage : public runtime::Stage {
   void event(runtime::TaskEventKind kind, int task, int worker, double now) noexcept;
   void finish_person_task(double now) noexcept;
   void apply(const CellAnswer& a, double now);
+  void fill_resync(CellReport& r) noexcept;
   CellCycle& current() noexcept { return cycles_[static_cast<std::size_t>(done_cycles_)]; }
 
   const scheduling::TaskModel& m_;
@@ -109,7 +114,7 @@ class CellProductionStage : public runtime::Stage {
   };
   std::vector<Sample> task_samples_;  // the person's running task
   double oe_sum_ = 0.0, nominal_sum_ = 0.0;
-  long samples_ = 0, dropouts_ = 0, exchanges_ = 0;
+  long samples_ = 0, dropouts_ = 0, exchanges_ = 0, resyncs_ = 0, ignored_ = 0;
   int out_of_order_ = 0, out_of_plan_ = 0;
 };
 

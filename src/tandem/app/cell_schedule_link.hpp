@@ -9,6 +9,7 @@
 /// (InProcessSchedulerLink); `tandem node control` + `tandem node scheduler` put DDS between
 /// them (SchedulerNodeLink).
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -51,11 +52,22 @@ struct CellReport {
   Vec3 hand = Vec3::Zero();      ///< m, base frame
   bool person_idle = false;      ///< the simulated person is at rest with nothing to do
   bool timeout = false;          ///< the cycle ran past max_cycle_factor × the plan
+  /// Real time: the cell's state for a scheduler that (re)started (the fields below).
+  bool resync = false;
+  static constexpr int kMaxDone = 32;
+  int cycle = 0;               ///< 0-based
+  double cycle_start = 0.0;    ///< s
+  bool person_gone = false;
+  int person_task = -1, robot_task = -1;     ///< running, -1: none
+  double person_start = 0.0, robot_start = 0.0;  ///< s
+  int done_count = 0;          ///< tasks done in the cycle, in order
+  std::array<std::int32_t, kMaxDone> done_task{}, done_worker{};
 };
 
 /// The scheduler's answer to a report.
 struct CellAnswer {
   std::int64_t index = 0;  ///< the report's
+  bool sampled = false;          ///< the report had a hand sample
   bool sample_ok = false;        ///< OE-DTW took the sample
   double predicted_end = 0.0;    ///< s: then the person's task's predicted end
   int person_task = -1;          ///< a task the person starts now, -1: none
@@ -72,8 +84,16 @@ struct CellAnswer {
 class CellSchedulerLink {
  public:
   virtual ~CellSchedulerLink() = default;
-  /// The loop's side: the answer to `r`. False: no answer (the link failed; the cell holds).
+  /// The loop's side: sends `r`; true when its answer is in `a` now (in-process, lock-step).
+  /// False: none now (real time: it comes through poll(); or the link failed()).
   virtual bool exchange(const CellReport& r, CellAnswer& a) noexcept = 0;
+  /// Real time: an answer that came since (each once, in order). Wait-free.
+  virtual bool poll(CellAnswer& /*a*/) noexcept { return false; }
+  /// The link is gone for good (lock-step: a period unanswered): the cell holds.
+  virtual bool failed() const noexcept { return false; }
+  /// Real time, each period with the cell time `now` (s): the scheduler (re)appeared, this
+  /// period's report carries the cell's state (CellReport::resync).
+  virtual bool resync_wanted(double /*now*/) noexcept { return false; }
 };
 
 }  // namespace tandem::app

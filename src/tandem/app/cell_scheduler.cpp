@@ -13,7 +13,7 @@ CellScheduler::CellScheduler(const scheduling::TaskModel& m, const CellAssemblyS
                              const scheduling::Schedule& plan,
                              std::vector<std::unique_ptr<scheduling::OeDtw>> predictors,
                              runtime::WorkerLane& lane, std::uint64_t seed,
-                             runtime::CellEventPublisher* schedules)
+                             runtime::CellEventPublisher* schedules, int poll_every)
     : m_(m),
       ca_(ca),
       method_(method),
@@ -23,6 +23,7 @@ CellScheduler::CellScheduler(const scheduling::TaskModel& m, const CellAssemblyS
       lane_(lane),
       schedules_(schedules),
       job_(m, ca.replan),
+      poll_every_(std::max(1, poll_every)),
       rng_(seed) {
   if (m.worker_count() != 2 || m.workers[0].kind == m.workers[1].kind)
     throw ConfigError(m.source_file, "workers", std::to_string(m.worker_count()),
@@ -56,10 +57,31 @@ void CellScheduler::begin_cycle(double now) noexcept {
   publish(plan_, now, now);  // the plan's times are from the cycle's start
 }
 
+void CellScheduler::resync(const CellReport& r) noexcept {
+  // The cycle as the cell has it: its plan, the tasks done (out of plan too: task_started takes
+  // a task out of every queue), the running ones; the person gone. The lane's job is dropped.
+  done_cycles_ = r.cycle;
+  gone_ = r.person_gone;
+  drawn_ = false;
+  begin_cycle(r.cycle_start);
+  for (int k = 0; k < r.done_count; ++k) {
+    const int w = r.done_worker[static_cast<std::size_t>(k)];
+    coord_.task_started(w, r.done_task[static_cast<std::size_t>(k)], r.cycle_start);
+    coord_.task_finished(w, r.cycle_start);
+  }
+  if (r.person_task >= 0 && !gone_) coord_.task_started(human_, r.person_task, r.person_start);
+  if (r.robot_task >= 0) coord_.task_started(robot_, r.robot_task, r.robot_start);
+  // The re-plans in force before are lost with the old process: layer 1 plans the rest of the
+  // cycle from this state (the static plan keeps the plan, as it does anyway).
+  replan_now_ = method_ != scheduling::Method::static_plan;
+}
+
 void CellScheduler::step(const CellReport& r, CellAnswer& a) noexcept {
   a = CellAnswer{};
   a.index = r.index;
+  a.sampled = r.sample;
   const double now = r.time;
+  if (r.resync) resync(r);
   if (r.begin) begin_cycle(now);
   if (done()) return;
   // What the workers did, in the order the cell saw it.
@@ -87,11 +109,12 @@ void CellScheduler::step(const CellReport& r, CellAnswer& a) noexcept {
     if (rp.applied) publish(job_.result.schedule, 0.0, now);  // a re-plan's times are cell time
     job_.reset();
   }
-  if (!job_posted_ && !job_.busy() && coord_.replan_requested()) {
+  if (!job_posted_ && !job_.busy() && (coord_.replan_requested() || replan_now_)) {
     if (job_.done()) job_.reset();  // a dropped answer of the last cycle
     job_.ctx = coord_.replan_context(now);  // same sizes: no allocation
     job_.requested = now;
     job_posted_ = lane_.post(job_);
+    if (job_posted_) replan_now_ = false;
     if (job_posted_) job_ready_ = r.index + 1 + lane_.latency_periods();
   }
   // Dispatch the idle workers: the person first (who may take a robot task that just became
@@ -143,8 +166,10 @@ void CellScheduler::step(const CellReport& r, CellAnswer& a) noexcept {
                      coord_.running(robot_).task < 0 && coord_.present(robot_);
   const bool greedy_person = coord_.method() == scheduling::Method::greedy && !gone_ &&
                              coord_.running(human_).task < 0 && r.person_idle;
-  if (active || timed || greedy_person || coord_.replan_requested()) {
+  if (active || coord_.replan_requested() || replan_now_) {
     a.next_index = r.index + 1;
+  } else if (timed || greedy_person) {
+    a.next_index = r.index + poll_every_;
   } else if (job_.busy() || job_posted_) {
     a.next_index = lane_.mode() == runtime::WorkerLane::Mode::thread ? r.index + 1 : job_ready_;
   }

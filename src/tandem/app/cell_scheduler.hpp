@@ -26,13 +26,15 @@ class CellScheduler {
  public:
   /// `predictors[i]`: OE-DTW of task i's reference execution (nullptr: none). Not owned: m, ca,
   /// plan, lane, schedules (may be null: the schedule in force is not published). `method_index`:
-  /// the method's place in the scenario's list (the schedules' method). ConfigError when the model
-  /// has not one person and one robot.
+  /// the method's place in the scenario's list (the schedules' method). `poll_every`: periods
+  /// between the asks while an idle worker's dispatch depends on the time (1: every period, the
+  /// in-process run; the real-time node asks less often). ConfigError when the model has not one
+  /// person and one robot.
   CellScheduler(const scheduling::TaskModel& m, const CellAssemblyScenario& ca,
                 scheduling::Method method, int method_index, const scheduling::Schedule& plan,
                 std::vector<std::unique_ptr<scheduling::OeDtw>> predictors,
                 runtime::WorkerLane& lane, std::uint64_t seed,
-                runtime::CellEventPublisher* schedules = nullptr);
+                runtime::CellEventPublisher* schedules = nullptr, int poll_every = 1);
   /// One period's report in, its answer out.
   void step(const CellReport& r, CellAnswer& a) noexcept;
   int cycles_done() const noexcept { return done_cycles_; }
@@ -53,6 +55,7 @@ class CellScheduler {
     double requested = 0.0;
   };
   void begin_cycle(double now) noexcept;
+  void resync(const CellReport& r) noexcept;
   void publish(const scheduling::Schedule& s, double offset, double now) noexcept;
 
   const scheduling::TaskModel& m_;
@@ -67,8 +70,10 @@ class CellScheduler {
   ReplanJob job_;
   std::int64_t job_ready_ = 0;  // the period the lane's job is due (simulated lane)
   int done_cycles_ = 0;
+  int poll_every_ = 1;
   bool gone_ = false, job_posted_ = false;
   bool drawn_ = false;  // the out-of-plan draw of this idle spell was made
+  bool replan_now_ = false;  // after a resync: layer 1 plans the rest of the cycle
   std::uint32_t revision_ = 0;
   runtime::ScheduleRecord record_;
   std::mt19937_64 rng_;

@@ -15,21 +15,19 @@ namespace {
 
 /// The assembly cell: everything but layers 1 and 2, which the scheduler node answers for.
 ControlNodeResult run_cell_control_node(const Scenario& s, RunOptions o, const NodeOptions& n) {
-  if (!n.lockstep)
-    throw ConfigError("tandem node control", "--lockstep", "off",
-                      "--lockstep for a cell_assembly scenario (its real-time node is not built yet)");
   const runtime::DdsParticipant participant(node_dds_params(n));
   SchedulerNodeLink link(participant, n, s.cell.seed);
   auto events = make_cell_event_publisher(participant, s, n.lease, true, false);
   link.wait_for_scheduler();
   o.cell_scheduler = &link;
   o.cell_events = events.get();
+  if (!n.lockstep) o.pace = n.pace;  // the wall clock (times --pace): the scheduler answers in its own time
   ControlNodeResult r;
   r.run = run_scenario(s, o);
   events->stop();
   link.end();
   r.node = link.summary();
-  r.node["events"] = events->events_published();
+  r.node["events_published"] = events->events_published();
   std::ofstream(r.run.folder / "node.json") << r.node.dump(2) << "\n";
   if (link.failed()) throw std::runtime_error(link.failure());
   return r;

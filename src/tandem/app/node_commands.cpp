@@ -123,6 +123,9 @@ void add_node_commands(CLI::App& cli) {
                         "real-time mode: Hz of cell time of rt/clock and the state topics")
       ->capture_default_str();
   c.control->add_flag("--json", c.json, "print one JSON object with the metrics on stdout");
+  c.control->add_option("--pace", c.options.pace,
+                        "real-time mode, cell_assembly: the production's pace, x real time")
+      ->capture_default_str();
   c.monitor = c.node->add_subcommand(
       "monitor",
       "watch a running cell: one status line per second (cell time, stream rates, the person,\n"

@@ -17,6 +17,7 @@ void check(const NodeOptions& o) {
   positive("--wait", o.wait);
   positive("--answer-timeout", o.answer_timeout);
   positive("--state-rate", o.state_rate);
+  positive("--pace", o.pace);
 }
 
 runtime::DdsParams node_dds_params(const NodeOptions& o) {

@@ -35,6 +35,9 @@ struct NodeOptions {
   /// up (the tracking node is gone); the tracking node's wait for the next tick.
   double answer_timeout = 10.0;
   double state_rate = 200.0;  ///< Hz of cell time, real-time control node's rt/clock and state
+  /// x real time, the real-time control node's pace of the assembly cell's production (tests
+  /// run it faster than the wall clock).
+  double pace = 1.0;
 };
 
 /// ConfigError naming the option for a bad lease, wait, timeout or rate.

@@ -54,7 +54,8 @@ struct RunOptions {
   /// stage (`tandem node control`). Not owned; null: in-process.
   SafetyTrackingSource* safety_tracking = nullptr;
   /// Safety scenarios: every run paced to this x real time (0: as fast as it can; --live's
-  /// run takes live_pace).
+  /// run takes live_pace). Cell-assembly scenarios: the production runs (`tandem node control`
+  /// in real time; teaching and correction run as fast as they can).
   double pace = 0.0;
   /// Cell-assembly scenarios: the task events (cell side) and the schedules in force (scheduler
   /// side) go to this publisher (rt/tandem/events, rt/tandem/schedule). Not owned; null: none.

@@ -20,7 +20,10 @@ using Clock = std::chrono::steady_clock;
 runtime::DdsQosSpec scheduler_link_qos(const NodeOptions& o) {
   runtime::DdsQosSpec q;
   q.reliability = runtime::DdsReliability::reliable;
-  q.depth = 16;
+  // Lock-step: one report in flight. Real time: the cell may report every period (at --pace
+  // times 1 kHz) and a keep-last reader that falls behind by the depth loses the oldest: a lost
+  // task end or dispatch would stall the cell, so 4096 (0.7 s at 6 kHz).
+  q.depth = o.lockstep ? 16 : 4096;
   q.lease = o.lease;
   return q;
 }
@@ -41,6 +44,20 @@ tandem_msgs_msg_dds__CellReport_ encode(const CellReport& r, int seed, bool end)
   w.person_idle = r.person_idle;
   w.timeout = r.timeout;
   w.end = end;
+  w.resync = r.resync;
+  w.cycle = static_cast<std::uint32_t>(r.cycle);
+  w.cycle_start = r.cycle_start;
+  w.person_gone = r.person_gone;
+  w.person_task = r.person_task;
+  w.person_start = r.person_start;
+  w.robot_task = r.robot_task;
+  w.robot_start = r.robot_start;
+  // Cyclone only reads the sequences while it serialises: the report's own arrays.
+  const auto n = static_cast<std::uint32_t>(std::clamp(r.done_count, 0, CellReport::kMaxDone));
+  w.done_tasks._maximum = w.done_tasks._length = n;
+  w.done_tasks._buffer = const_cast<std::int32_t*>(r.done_task.data());
+  w.done_workers._maximum = w.done_workers._length = n;
+  w.done_workers._buffer = const_cast<std::int32_t*>(r.done_worker.data());
   return w;
 }
 
@@ -57,12 +74,28 @@ void decode(const tandem_msgs_msg_dds__CellReport_& w, CellReport& r) noexcept {
   r.hand = Vec3(w.hand[0], w.hand[1], w.hand[2]);
   r.person_idle = w.person_idle;
   r.timeout = w.timeout;
+  r.resync = w.resync;
+  r.cycle = static_cast<int>(w.cycle);
+  r.cycle_start = w.cycle_start;
+  r.person_gone = w.person_gone;
+  r.person_task = w.person_task;
+  r.person_start = w.person_start;
+  r.robot_task = w.robot_task;
+  r.robot_start = w.robot_start;
+  const std::uint32_t n = std::min({w.done_tasks._length, w.done_workers._length,
+                                    static_cast<std::uint32_t>(CellReport::kMaxDone)});
+  r.done_count = static_cast<int>(n);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    r.done_task[k] = w.done_tasks._buffer[k];
+    r.done_worker[k] = w.done_workers._buffer[k];
+  }
 }
 
 tandem_msgs_msg_dds__SchedulerAnswer_ encode(const CellAnswer& a, int run) noexcept {
   tandem_msgs_msg_dds__SchedulerAnswer_ w{};
   w.index = a.index;
   w.run = static_cast<std::uint32_t>(run);
+  w.sampled = a.sampled;
   w.sample_ok = a.sample_ok;
   w.predicted_end = a.predicted_end;
   w.person_task = a.person_task;
@@ -86,6 +119,7 @@ tandem_msgs_msg_dds__SchedulerAnswer_ encode(const CellAnswer& a, int run) noexc
 void decode(const tandem_msgs_msg_dds__SchedulerAnswer_& w, CellAnswer& a) noexcept {
   a = CellAnswer{};
   a.index = w.index;
+  a.sampled = w.sampled;
   a.sample_ok = w.sample_ok;
   a.predicted_end = w.predicted_end;
   a.person_task = w.person_task;
@@ -112,10 +146,94 @@ SchedulerNodeLink::SchedulerNodeLink(const runtime::DdsParticipant& participant,
       reports_(std::make_unique<runtime::DdsWriter>(participant, tandem_msgs_msg_dds__CellReport__desc,
                                                     kNodeCellReportTopic, scheduler_link_qos(o))),
       answers_(std::make_unique<runtime::DdsReader>(participant, tandem_msgs_msg_dds__SchedulerAnswer__desc,
-                                                    kNodeSchedulerAnswerTopic, scheduler_link_qos(o))) {}
+                                                    kNodeSchedulerAnswerTopic, scheduler_link_qos(o))) {
+  if (o.lockstep) return;
+  report_ring_ = std::make_unique<runtime::SpscRing<CellReport>>(256);
+  answer_ring_ = std::make_unique<runtime::SpscRing<CellAnswer>>(256);
+  writer_ = std::thread([this] { write_loop(); });
+  reader_ = std::thread([this] { read_loop(); });
+}
+
+SchedulerNodeLink::~SchedulerNodeLink() {
+  stop_.store(true, std::memory_order_release);
+  signal_.fetch_add(1, std::memory_order_release);
+  signal_.notify_one();
+  answers_->wake();
+  if (writer_.joinable()) writer_.join();
+  if (reader_.joinable()) reader_.join();
+  if (watcher_.joinable()) watcher_.join();
+}
+
+void SchedulerNodeLink::write_loop() {
+  CellReport r;
+  for (;;) {
+    const std::uint32_t seen = signal_.load(std::memory_order_acquire);
+    while (report_ring_->pop(r)) {
+      const auto w = encode(r, seed_);
+      reports_->write(&w);  // no reader (the scheduler gone): Cyclone drops it
+    }
+    if (stop_.load(std::memory_order_acquire)) return;
+    signal_.wait(seen, std::memory_order_acquire);
+  }
+}
+
+void SchedulerNodeLink::read_loop() {
+  CellAnswer a;
+  while (!stop_.load(std::memory_order_acquire))
+    answers_->take(
+        [&](const void* p) {
+          decode(*static_cast<const tandem_msgs_msg_dds__SchedulerAnswer_*>(p), a);
+          answered_.fetch_add(1, std::memory_order_relaxed);
+          resync_.store(false, std::memory_order_release);  // a (new) scheduler answers: it has the state
+          if (!answer_ring_->push(a)) answer_drops_.fetch_add(1, std::memory_order_relaxed);
+        },
+        0.1);
+}
+
+void SchedulerNodeLink::watch_loop() {
+  bool alive = true;  // wait_for_scheduler() saw it
+  while (!stop_.load(std::memory_order_acquire)) {
+    const bool now = answers_->writers_alive() > 0 && reports_->matched() > 0;
+    if (now != alive) {
+      alive = now;
+      const std::size_t k = event_count_.load(std::memory_order_relaxed);
+      if (k < events_.size()) {
+        events_[k] = {last_time_.load(std::memory_order_relaxed), !now};
+        event_count_.store(k + 1, std::memory_order_release);
+      }
+      if (now) resync_.store(true, std::memory_order_release);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+bool SchedulerNodeLink::poll(CellAnswer& a) noexcept {
+  return answer_ring_ && answer_ring_->pop(a);
+}
+
+bool SchedulerNodeLink::resync_wanted(double now) noexcept {
+  last_time_.store(now, std::memory_order_relaxed);  // the watcher's clock
+  // Until an answer comes: a report written before the new scheduler's reader had matched this
+  // writer is not delivered to it (volatile), so the state is sent again every 200 periods.
+  if (!resync_.load(std::memory_order_acquire)) {
+    since_resync_ = -1;
+    return false;
+  }
+  if (since_resync_ >= 0 && ++since_resync_ < 200) return false;
+  since_resync_ = 0;
+  ++resyncs_sent_;
+  return true;
+}
 
 bool SchedulerNodeLink::exchange(const CellReport& r, CellAnswer& a) noexcept {
   if (failed_) return false;
+  if (report_ring_) {  // real time: to the writer thread; the answer comes through poll()
+    ++exchanges_;
+    report_ring_->push(r);  // full: dropped and counted
+    signal_.fetch_add(1, std::memory_order_release);
+    signal_.notify_one();  // a futex wake only when the thread sleeps
+    return false;
+  }
   const auto fail = [&](const char* what) {
     failed_ = true;
     std::snprintf(failure_.data(), failure_.size(),
@@ -149,7 +267,7 @@ bool SchedulerNodeLink::exchange(const CellReport& r, CellAnswer& a) noexcept {
   return true;
 }
 
-void SchedulerNodeLink::wait_for_scheduler() const {
+void SchedulerNodeLink::wait_for_scheduler() {
   const auto end = Clock::now() + std::chrono::duration<double>(o_.wait);
   const auto missing = [&]() -> std::string {
     if (reports_->matched() == 0) return "a reader of rt/tandem/cell_report";
@@ -160,13 +278,21 @@ void SchedulerNodeLink::wait_for_scheduler() const {
     if (Clock::now() > end)
       throw std::runtime_error(fmt::format(
           "tandem node control: no scheduler node within {:g} s ({} missing; is `tandem node "
-          "scheduler` running on the same domain with --lockstep?)",
-          o_.wait, m));
+          "scheduler` running on the same domain{}?)",
+          o_.wait, m, o_.lockstep ? " with --lockstep" : ""));
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  // Real time: from now on a loss is one (and its return a resync).
+  if (!o_.lockstep && !watcher_.joinable()) watcher_ = std::thread([this] { watch_loop(); });
 }
 
 void SchedulerNodeLink::end() {
+  if (report_ring_) {  // the writer thread's reports first
+    stop_.store(true, std::memory_order_release);
+    signal_.fetch_add(1, std::memory_order_release);
+    signal_.notify_one();
+    if (writer_.joinable()) writer_.join();
+  }
   CellReport r;
   const auto w = encode(r, seed_, true);
   reports_->write(&w);
@@ -177,6 +303,19 @@ void SchedulerNodeLink::end() {
 }
 
 nlohmann::json SchedulerNodeLink::summary() const {
+  if (report_ring_) {
+    nlohmann::json ev = nlohmann::json::array();
+    const std::size_t n = event_count_.load(std::memory_order_acquire);
+    for (std::size_t k = 0; k < n; ++k) ev.push_back({{"t", events_[k].time}, {"lost", events_[k].lost}});
+    return {{"mode", "realtime"},
+            {"lease_s", o_.lease},
+            {"reports", exchanges_},
+            {"reports_dropped", report_ring_->dropped()},
+            {"answers", answered_.load()},
+            {"answers_dropped", answer_drops_.load()},
+            {"resyncs_sent", resyncs_sent_},
+            {"events", ev}};
+  }
   nlohmann::json j = {{"mode", "lockstep"},
                       {"lease_s", o_.lease},
                       {"exchanges", exchanges_},

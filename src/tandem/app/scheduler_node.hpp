@@ -5,9 +5,13 @@
 /// the schedule in force (rt/tandem/schedule). It plans as the control node does, from the same
 /// file and seed (plan_cell_production), and starts a new scheduler per run (method) when a
 /// report begins one.
-///  - lock-step (--lockstep): simulated time. Its worker lane is simulated like the in-process
-///    run's (the re-plan's answer visible the budget's periods later: the report's period
-///    index is the lane's clock), so the answers are the in-process ones.
+/// Its worker lane is simulated like the in-process run's (the re-plan's answer visible the
+/// budget's periods later, the report's period index the lane's clock), in both modes:
+///  - lock-step (--lockstep): simulated time, every report answered in turn, so the answers are
+///    the in-process ones;
+///  - real time: the same, as the reports come. Started (again) while the cell runs, it answers
+///    nothing of a run until the cell's state came (CellReport::resync: the cycle, the tasks
+///    done, the running ones), which the control node sends when it sees it (back).
 /// This loop is not the 1 kHz control loop: it waits for DDS itself.
 
 #include <iosfwd>
@@ -18,8 +22,8 @@
 namespace tandem::app {
 
 /// Returns the exit code: 0 the control node ended the runs; 1 no control node within
-/// NodeOptions::wait, or it went away / stopped reporting for answer_timeout. ConfigError for a
-/// scenario that is not a cell_assembly one or without --lockstep (real time: not built).
+/// NodeOptions::wait, or it went away (lock-step: or stopped reporting for answer_timeout).
+/// ConfigError for a scenario that is not a cell_assembly one.
 int run_scheduler_node(const Scenario& s, const NodeOptions& o, std::ostream& log);
 
 }  // namespace tandem::app
