@@ -19,6 +19,10 @@ inline constexpr const char* kNodeCapsulesTopic = "rt/tandem/body_capsules";
 inline constexpr const char* kNodeTrueRadiiTopic = "rt/tandem/body_capsules_true_radii";
 inline constexpr const char* kNodeTickTopic = "rt/tandem/sim_tick";
 inline constexpr const char* kNodeBaseFrame = "base_link";
+/// The assembly cell's control node (the cell) and scheduler node, lock-step: a report per
+/// period that needs the scheduler, its answer (tandem_msgs/CellReport, SchedulerAnswer).
+inline constexpr const char* kNodeCellReportTopic = "rt/tandem/cell_report";
+inline constexpr const char* kNodeSchedulerAnswerTopic = "rt/tandem/scheduler_answer";
 
 /// What both nodes are told on the command line.
 struct NodeOptions {
@@ -31,6 +35,9 @@ struct NodeOptions {
   /// up (the tracking node is gone); the tracking node's wait for the next tick.
   double answer_timeout = 10.0;
   double state_rate = 200.0;  ///< Hz of cell time, real-time control node's rt/clock and state
+  /// x real time, the real-time control node's pace of the assembly cell's production (tests
+  /// run it faster than the wall clock).
+  double pace = 1.0;
 };
 
 /// ConfigError naming the option for a bad lease, wait, timeout or rate.
