@@ -58,6 +58,9 @@ SafetyTrackingStage::SafetyTrackingStage(const SafetyScenario& s, int seed,
   for (int c = 0; c < 2; ++c) cameras_.emplace_back(camera_params(s, seed, c));
   fusion_.set_reference_lengths(
       true_radii.bone_length);  // measured at the first visit (sec. 6.4.3)
+  // The same lengths bound a lost part by its kinematic chain (LostPartParams::chain).
+  guard_.set_bone_lengths(true_radii.bone_length);
+  true_radii_guard_.set_bone_lengths(true_radii.bone_length);
   frames_.reserve(16);
 }
 

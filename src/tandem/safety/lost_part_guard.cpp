@@ -1,6 +1,9 @@
 #include "tandem/safety/lost_part_guard.hpp"
 
 #include <cmath>
+#include <string>
+
+#include <fmt/format.h>
 
 #include "tandem/core/numbers.hpp"
 
@@ -31,7 +34,43 @@ Ball reachable_ball(const LostPartParams& p, const Vec3& at, const Vec3& v, doub
                               p.velocity_error * age + 0.5 * p.max_human_acceleration * age * age);
 }
 
+/// The chain ball of a hidden end point (file comment): around the nearest fresh joint up the
+/// tree from `joint`, `tau` s from now along that joint's fused motion, radius the bones between
+/// (each with its margin). False when no joint up the tree is fresh.
+bool chain_ball(int joint, const std::array<int, model::kSkeletonJoints>& parent,
+                const std::array<double, model::kSkeletonJoints>& bone,
+                const std::array<bool, model::kSkeletonJoints>& fresh,
+                const std::array<Vec3, model::kSkeletonJoints>& p,
+                const std::array<Vec3, model::kSkeletonJoints>& v,
+                const std::array<Vec3, model::kSkeletonJoints>& a, double tau, Ball& out) noexcept {
+  double length = 0.0;
+  int j = joint;
+  while (j >= 0 && !fresh[static_cast<std::size_t>(j)]) {
+    length += bone[static_cast<std::size_t>(j)];
+    j = parent[static_cast<std::size_t>(j)];
+  }
+  if (j < 0) return false;
+  const auto k = static_cast<std::size_t>(j);
+  out = Ball{p[k] + tau * v[k] + 0.5 * tau * tau * a[k], length};
+  return true;
+}
+
 }  // namespace
+
+void LostPartGuard::set_bone_lengths(const std::array<double, model::kBones.size()>& lengths) {
+  parent_.fill(-1);
+  bone_to_parent_.fill(0.0);
+  for (std::size_t b = 0; b < model::kBones.size(); ++b) {
+    if (!(std::isfinite(lengths[b]) && lengths[b] > 0.0)) {
+      throw ConfigError("LostPartGuard", fmt::format("bone_lengths[{}]", b),
+                        fmt::format("{}", lengths[b]), "a finite length > 0 m");
+    }
+    const auto to = static_cast<std::size_t>(model::index(model::kBones[b].to));
+    parent_[to] = model::index(model::kBones[b].from);
+    bone_to_parent_[to] = lengths[b] + p_.chain.length_margin;
+  }
+  has_bones_ = true;
+}
 
 LostPartGuard::LostPartGuard(const LostPartParams& p) : p_(p) {
   validate_params(p_, "LostPartParams");
@@ -72,6 +111,24 @@ Status LostPartGuard::update(const model::HumanBody& seen, double t,
   // the carried-on ones, do not push the robot along a stale motion before the stop.
   bool any_fresh = false;
   for (const auto& c : seen.parts) any_fresh = any_fresh || (c.usable && c.age <= p_.stale_age);
+  // The joints seen fresh this update, where the chain bound starts.
+  const bool chain = p_.chain.enabled && has_bones_ && any_fresh;
+  if (chain) {
+    joint_fresh_.fill(false);
+    for (std::size_t i = 0; i < seen.parts.size(); ++i) {
+      const model::BodyCapsule& s = seen.parts[i];
+      if (!(s.usable && s.age <= p_.stale_age)) continue;
+      const auto ja = static_cast<std::size_t>(model::index(model::kBodyPartJoints[i].from));
+      const auto jb = static_cast<std::size_t>(model::index(model::kBodyPartJoints[i].to));
+      joint_fresh_[ja] = joint_fresh_[jb] = true;
+      joint_p_[ja] = s.capsule.a;
+      joint_v_[ja] = s.velocity_a;
+      joint_a_[ja] = s.acceleration_a;
+      joint_p_[jb] = s.capsule.b;
+      joint_v_[jb] = s.velocity_b;
+      joint_a_[jb] = s.acceleration_b;
+    }
+  }
   for (std::size_t i = 0; i < seen.parts.size(); ++i) {
     const model::BodyCapsule& s = seen.parts[i];
     model::BodyCapsule& o = out.parts[i];
@@ -111,7 +168,16 @@ Status LostPartGuard::update(const model::HumanBody& seen, double t,
     const model::BodyCapsule& an = anchor_[i];
     o = an;
     double growth = p_.max_human_speed * age;
-    if (!p_.extrapolate || !velocity_trusted_[i] || !any_fresh) {
+    const bool carry = p_.extrapolate && velocity_trusted_[i] && any_fresh;
+    const int ja = model::index(model::kBodyPartJoints[i].from);
+    const int jb = model::index(model::kBodyPartJoints[i].to);
+    Ball probe;
+    const bool chained =
+        chain && (chain_ball(ja, parent_, bone_to_parent_, joint_fresh_, joint_p_, joint_v_,
+                             joint_a_, 0.0, probe) ||
+                  chain_ball(jb, parent_, bone_to_parent_, joint_fresh_, joint_p_, joint_v_,
+                             joint_a_, 0.0, probe));
+    if (!carry && !chained) {
       // Guarded: the anchor, static, grown by v_max times the age of its data.
       o.capsule.radius = an.capsule.radius + growth;
       o.velocity_a = o.velocity_b = o.acceleration_a = o.acceleration_b = Vec3::Zero();
@@ -119,13 +185,27 @@ Status LostPartGuard::update(const model::HumanBody& seen, double t,
       o.radius_acceleration = 0.0;
     } else {
       // Guarded: the lens balls of the end points (file comment), their motion by forward
-      // differences over 1 ms (the growth is convex in time: the rate errs high).
+      // differences over 1 ms (the carried-on growth is convex in time: the rate errs high).
+      // With the chain bound, each end point's ball is further cut by its chain ball (file
+      // comment; the disjoint case, which the assumptions exclude, keeps the age ball).
       const double since = std::max(0.0, t - anchored_at_[i]);
       constexpr double dt = 1e-3;
       std::array<Ball, 3> a, b;
+      auto end_ball = [&](int joint, const Vec3& at, const Vec3& v, int k) {
+        const double tau = k * dt;
+        const Ball aged = carry ? reachable_ball(p_, at, v, age + tau, since + tau)
+                                : Ball{at, p_.max_human_speed * (age + tau)};
+        Ball c;
+        if (!chained || !chain_ball(joint, parent_, bone_to_parent_, joint_fresh_, joint_p_,
+                                    joint_v_, joint_a_, tau, c))
+          return aged;
+        // An end point that is a joint seen fresh is where it is seen.
+        if (joint_fresh_[static_cast<std::size_t>(joint)]) return c;
+        return closest_ball_of_lens(aged.centre, aged.radius, c.centre, c.radius);
+      };
       for (int k = 0; k < 3; ++k) {
-        a[k] = reachable_ball(p_, an.capsule.a, an.velocity_a, age + k * dt, since + k * dt);
-        b[k] = reachable_ball(p_, an.capsule.b, an.velocity_b, age + k * dt, since + k * dt);
+        a[k] = end_ball(ja, an.capsule.a, an.velocity_a, k);
+        b[k] = end_ball(jb, an.capsule.b, an.velocity_b, k);
       }
       const double g0 = std::max(a[0].radius, b[0].radius);
       const double g1 = std::max(a[1].radius, b[1].radius);

@@ -45,6 +45,17 @@
 /// Speeds: ISO/TS 15066:2016 (and ISO 13855) use 1.6 m/s for the hand–arm approach speed in
 /// speed and separation monitoring when nothing better is known; that is the default.
 ///
+/// Held by the kinematic chain (`chain`, on when the guard is given the person's bone lengths):
+/// a hidden joint cannot be farther from a joint still seen fresh than the bones between them
+/// are long (a hidden hand is within forearm + hand length of the visible elbow). Each end
+/// point's ball above is intersected with the ball around the nearest fresh joint up the
+/// skeleton's tree (model::kBones), radius the sum of those bones plus `length_margin` per bone,
+/// centre moving with that joint's fused motion (the lens again, closest_ball_of_lens); an end
+/// point that is itself a fresh joint (the elbow of a forearm whose wrist is lost) is that
+/// joint. That ball does not grow with age. Its assumption: the fused position of the fresh
+/// joint is within the tracking margin of the truth (as for every tracked part) and the bones
+/// are no longer than the person's measured lengths plus the margin.
+///
 /// A part is "fresh" when usable with data no older than `stale_age`: its capsule passes through
 /// and becomes its new anchor. Older data (the fusion extrapolates a joint for up to its
 /// joint_timeout before declaring it lost; a hand that stops mid-reach would be extrapolated
@@ -65,6 +76,22 @@
 #include "tandem/model/human_body.hpp"
 
 namespace tandem::safety {
+
+/// The kinematic chain bound of a lost part (file comment).
+struct LostPartChainParams {
+  /// false: no chain bound (the speed ball / carried-on ball alone).
+  bool enabled = true;
+  /// m added per bone of the chain to the person's bone length (the reference lengths the
+  /// fusion is given, sec. 6.4.3): the error of measuring a joint centre's distance on a person
+  /// (estimate; the simulated people have exactly the reference lengths).
+  double length_margin = 0.02;
+
+  template <class V>
+  void visit(V& v) {
+    v("enabled", enabled);
+    v("length_margin", length_margin, Range::closed(0.0, 0.5), "m");
+  }
+};
 
 struct LostPartParams {
   /// false: the old behaviour, lost parts are dropped (for comparisons only).
@@ -105,6 +132,8 @@ struct LostPartParams {
   /// filters lag a hand that accelerates): up to 0.51 m/s at the anchors of the simulated
   /// people (docs/safety-barriers.md), hence 0.6.
   double velocity_error = 0.6;
+  /// The kinematic chain bound (file comment); needs LostPartGuard::set_bone_lengths().
+  LostPartChainParams chain;
 
   template <class V>
   void visit(V& v) {
@@ -116,6 +145,7 @@ struct LostPartParams {
     v("extrapolate", extrapolate);
     v("max_human_acceleration", max_human_acceleration, Range::open_closed(0.0, 100.0), "m/s²");
     v("velocity_error", velocity_error, Range::closed(0.0, 10.0), "m/s");
+    v.section("chain", chain);
   }
 };
 
@@ -133,6 +163,11 @@ class LostPartGuard {
  public:
   /// Validates `p`; throws ConfigError.
   explicit LostPartGuard(const LostPartParams& p = {});
+
+  /// The person's bone lengths (m, model::kBones order; HumanModel::bone_length, the reference
+  /// lengths the fusion is given) for the chain bound; without them there is none. Throws
+  /// ConfigError on a length that is not finite and positive.
+  void set_bone_lengths(const std::array<double, model::kBones.size()>& lengths);
 
   /// Forgets every anchor (a new person).
   void reset() noexcept;
@@ -163,6 +198,15 @@ class LostPartGuard {
   std::array<bool, model::kBodyParts> has_anchor_{};
   std::array<bool, model::kBodyParts> was_lost_{};        ///< unusable since it was last fresh
   std::array<double, model::kBodyParts> settle_until_{};  ///< s, end of a re-acquired settle
+  bool has_bones_ = false;
+  /// Per skeleton joint: its parent in model::kBones (-1 for the pelvis) and the bone's length
+  /// plus the chain's length margin (m).
+  std::array<int, model::kSkeletonJoints> parent_{};
+  std::array<double, model::kSkeletonJoints> bone_to_parent_{};
+  /// Per skeleton joint, this update: seen fresh, and its fused position, velocity and
+  /// acceleration (m, m/s, m/s²).
+  std::array<bool, model::kSkeletonJoints> joint_fresh_{};
+  std::array<Vec3, model::kSkeletonJoints> joint_p_{}, joint_v_{}, joint_a_{};
   int guarded_ = 0;
   double growth_ = 0.0;
 };

@@ -367,8 +367,133 @@ TEST_F(LostPartGuardTest, AnAnchorTakenWhileSettlingIsNotCarriedOn) {
   EXPECT_NEAR((part_of(out, BodyPart::hand_right).capsule.a - (a0 + 0.05 * v)).norm(), 0.0, 1e-12);
 }
 
+/// The body at time t with the right wrist and hand lost (hidden from both cameras), the rest
+/// as `frame` moved by `offset` and fused at velocity v; every joint measured now.
+model::HumanBody forearm_lost(const model::HumanModel& human, const model::SkeletonFrame& frame,
+                              double t, const Vec3& v = Vec3::Zero(),
+                              const Vec3& offset = Vec3::Zero()) {
+  model::SkeletonFrame f = frame;
+  f.stamp = t;
+  for (auto& x : f.position) x += offset;
+  model::SkeletonMotion m;
+  m.velocity.fill(v);
+  for (SkeletonJoint j : {SkeletonJoint::wrist_right, SkeletonJoint::hand_right}) {
+    f.valid[static_cast<std::size_t>(model::index(j))] = false;
+    m.age[static_cast<std::size_t>(model::index(j))] = kInf;
+  }
+  model::HumanBody b;
+  model::build_human_body(human, f, &m, b);
+  return b;
+}
+
+/// How far a true end point sticks out of its guarded capsule, as the safety runner's
+/// `*_max_guard_escape_mm` measures it (both capsules with the same radius here): > 0 escaped.
+double escape(const model::BodyCapsule& guarded, double true_radius, const Vec3& x) {
+  return model::closest_point_on_segment(x, guarded.capsule.a, guarded.capsule.b).distance -
+         (guarded.capsule.radius - true_radius);
+}
+
+// The chain bound: with the wrist and hand hidden and the elbow seen, the hidden hand is within
+// forearm + hand (+ 2 cm a bone) of the live elbow, the wrist within forearm + 2 cm. Seeded
+// random forearm motions (the elbow moved up to 0.3 m, the forearm turned about it in any way,
+// at any age of loss up to 2 s) stay inside the guard; after 0.5 s of loss the guard no longer
+// grows with age (forearm + hand + 4 cm = 0.38 m, where the speed ball is 0.8 m and more); a
+// hand put beyond the forearm's reach is flagged by the escape measure (the test can fail).
+TEST_F(LostPartGuardTest, ChainBoundHoldsAHiddenHandWithinForearmReachOfTheSeenElbow) {
+  for (const bool carry : {false, true}) {
+    LostPartParams p = carry ? carried_on() : speed_only();
+    p.chain.enabled = true;
+    std::mt19937_64 rng(1518);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
+    auto unit = [&] { return Vec3(Vec3(u(rng), u(rng), u(rng)).normalized()); };
+    const auto ei = static_cast<std::size_t>(model::index(SkeletonJoint::elbow_right));
+    const auto wi = static_cast<std::size_t>(model::index(SkeletonJoint::wrist_right));
+    const auto hi = static_cast<std::size_t>(model::index(SkeletonJoint::hand_right));
+    const double l_fa = model::reference_bone_length(human, SkeletonJoint::elbow_right,
+                                                     SkeletonJoint::wrist_right);
+    const double l_h = model::reference_bone_length(human, SkeletonJoint::wrist_right,
+                                                    SkeletonJoint::hand_right);
+    const double r_hand = human.part_radius(BodyPart::hand_right);
+    int checked = 0, late = 0, flagged = 0;
+    for (int n = 0; n < 300; ++n) {
+      LostPartGuard g(p);
+      g.set_bone_lengths(human.bone_length);
+      model::HumanBody out;
+      ASSERT_EQ(g.update(body(1.0, 0.0, false), 1.0, out), Status::ok);
+      const double t = 1.0 + 0.15 + 1.85 * u01(rng);
+      // The truth at t: the elbow moved (and seen there), the forearm and hand turned about it.
+      const Vec3 offset = 0.3 * u01(rng) * unit();
+      const Vec3 elbow = frame.position[ei] + offset;
+      const Eigen::AngleAxisd turn(M_PI * u(rng), unit());
+      const Vec3 wrist = elbow + turn * (frame.position[wi] - frame.position[ei]);
+      const Vec3 hand = elbow + turn * (frame.position[hi] - frame.position[ei]);
+      // Only motions within the guard's other assumptions (no faster than v_max from the
+      // anchor; carried on: within ½ a_max age² of it, the fused velocity 0 being exact).
+      const double age = t - 1.0;
+      const double bound = carry ? std::min(1.6 * age, 0.6 * age + 2.5 * age * age) : 1.6 * age;
+      if ((wrist - frame.position[wi]).norm() > bound || (hand - frame.position[hi]).norm() > bound ||
+          offset.norm() > bound)
+        continue;
+      ++checked;
+      const Status st = g.update(forearm_lost(human, frame, t, Vec3::Zero(), offset), t, out);
+      ASSERT_EQ(st, Status::limited) << n;
+      const model::BodyCapsule& gh = part_of(out, BodyPart::hand_right);
+      const model::BodyCapsule& gf = part_of(out, BodyPart::forearm_right);
+      ASSERT_TRUE(gh.guarded && gf.guarded);
+      for (const Vec3& x : {wrist, hand}) ASSERT_LE(escape(gh, r_hand, x), 1e-9) << n;
+      for (const Vec3& x : {elbow, wrist})
+        ASSERT_LE(escape(gf, human.part_radius(BodyPart::forearm_right), x), 1e-9) << n;
+      // The forearm's elbow end is the seen elbow itself.
+      EXPECT_NEAR((gf.capsule.a - elbow).norm(), 0.0, 1e-12);
+      if (t - 1.0 >= 0.5) {
+        ++late;
+        EXPECT_LE(gh.capsule.radius - r_hand, l_fa + l_h + 2 * p.chain.length_margin + 1e-12);
+      }
+      // A hand 10 cm beyond the forearm's reach (a bone the model does not have) escapes.
+      const Vec3 too_far = elbow + (l_fa + l_h + 2 * p.chain.length_margin + 0.1) * unit();
+      if (t - 1.0 >= 0.5) flagged += escape(gh, r_hand, too_far) > 0.0 ? 1 : 0;
+    }
+    EXPECT_GT(checked, 200);
+    EXPECT_GT(late, 150);
+    EXPECT_EQ(flagged, late) << "carry " << carry;
+  }
+}
+
+// The chain ball moves with the elbow: 1 s into a loss (the chain binds), the hidden hand's
+// guard rides with the elbow's fused velocity and no longer grows; the barrier's inputs match
+// the change between two updates 1 ms apart. Without bone lengths (or chain: {enabled: false})
+// the guard is the speed ball, as before.
+TEST_F(LostPartGuardTest, ChainBoundMovesWithTheElbowAndIsOffWithoutBoneLengths) {
+  const Vec3 v(0.4, -0.2, 0.1);
+  LostPartParams p = speed_only();
+  LostPartGuard g(p), none(p);
+  g.set_bone_lengths(human.bone_length);
+  model::HumanBody out0, out1, plain;
+  ASSERT_EQ(g.update(body(1.0, 0.0, false), 1.0, out0), Status::ok);
+  ASSERT_EQ(none.update(body(1.0, 0.0, false), 1.0, plain), Status::ok);
+  ASSERT_EQ(g.update(forearm_lost(human, frame, 2.0, v, v), 2.0, out0), Status::limited);
+  ASSERT_EQ(g.update(forearm_lost(human, frame, 2.001, v, 1.001 * v), 2.001, out1),
+            Status::limited);
+  const auto& h0 = part_of(out0, BodyPart::hand_right);
+  const auto& h1 = part_of(out1, BodyPart::hand_right);
+  EXPECT_NEAR((h0.velocity_b - v).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(((h1.capsule.b - h0.capsule.b) / 1e-3 - h0.velocity_b).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(h0.radius_rate, 0.0, 1e-6);
+  EXPECT_NEAR(h1.capsule.radius, h0.capsule.radius, 1e-9);
+  // The same loss without bone lengths: the speed ball, 1.6 m/s x 1 s.
+  ASSERT_EQ(none.update(forearm_lost(human, frame, 2.0, v, v), 2.0, plain), Status::limited);
+  EXPECT_NEAR(part_of(plain, BodyPart::hand_right).capsule.radius,
+              human.part_radius(BodyPart::hand_right) + 1.6, 1e-12);
+  EXPECT_EQ(part_of(plain, BodyPart::hand_right).radius_rate, 1.6);
+  // Bad bone lengths are a ConfigError.
+  auto bones = human.bone_length;
+  bones[4] = -0.26;
+  EXPECT_THROW(g.set_bone_lengths(bones), ConfigError);
+}
+
 TEST_F(LostPartGuardTest, UpdateDoesNotAllocate) {
   LostPartGuard g;
+  g.set_bone_lengths(human.bone_length);
   model::HumanBody out;
   const model::HumanBody a = body(1.0, 0.0, false), b = body(1.2, 0.0, true);
   g.update(a, 1.0, out);
