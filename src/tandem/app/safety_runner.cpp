@@ -71,6 +71,11 @@ struct RunStats {
   /// the guarded axis minus the guarded radius less the true radius); <= 0 while the guard's
   /// assumption (speed and acceleration bounds, fused-velocity error) holds. -inf: never guarded.
   double max_guard_escape = -kInf;
+  double t_max_guard_escape = 0.0;  ///< s, when it happened
+  /// m, the same from each scripted occlusion's begin to 1 s after its end (the part it hides
+  /// lost, settling and seen again; not the walk-in, where the fused body lags the truth by more
+  /// than the tracking margin whether guarded or not). -inf: none or never guarded then.
+  double max_occlusion_guard_escape = -kInf;
   double t_min_clearance = 0.0;  ///< s, when the closest approach happened
   JointVec q_at_min;             ///< robot at the closest approach
   std::array<Vec3, model::kSkeletonJoints> human_at_min{};
@@ -125,23 +130,30 @@ class SafetyTruth : public runtime::Stage {
     if (seen.guarded_parts > 0) ++stats_.guarded_cycles;
     if (seen.guard_tripped) ++stats_.guard_unknown_cycles;
     stats_.max_growth = std::max(stats_.max_growth, seen.max_growth);
+    bool scripted = false;  // within a scripted occlusion or the second after it
+    for (const auto& o : s_.occlusions) scripted = scripted || (t >= o.begin && t <= o.end + 1.0);
     for (std::size_t i = 0; i < seen.body.parts.size(); ++i) {
       const model::BodyCapsule& g = seen.body.parts[i];
       const model::BodyCapsule& tr = true_body.parts[i];
       if (!g.guarded || !tr.usable) continue;
       for (const Vec3& x : {tr.capsule.a, tr.capsule.b}) {
         const double d = model::closest_point_on_segment(x, g.capsule.a, g.capsule.b).distance;
-        stats_.max_guard_escape =
-            std::max(stats_.max_guard_escape, d - (g.capsule.radius - tr.capsule.radius));
+        const double e = d - (g.capsule.radius - tr.capsule.radius);
+        if (e > stats_.max_guard_escape) {
+          stats_.max_guard_escape = e;
+          stats_.t_max_guard_escape = t;
+        }
+        if (scripted)
+          stats_.max_occlusion_guard_escape = std::max(stats_.max_occlusion_guard_escape, e);
       }
     }
 
     // The measured robot against the true person.
+    const auto hand = static_cast<std::size_t>(model::index(
+        s_.person.right_hand ? model::BodyPart::hand_right : model::BodyPart::hand_left));
     const JointVec q_true = probe_.true_q();
     truth_body_.update(q_true, JointVec::Zero(kin_.dof()));
     double clearance = kInf, hand_clearance = kInf;
-    const auto hand = static_cast<std::size_t>(model::index(
-        s_.person.right_hand ? model::BodyPart::hand_right : model::BodyPart::hand_left));
     for (int k = 0; k < truth_body_.size(); ++k)
       for (std::size_t j = 0; j < true_body.parts.size(); ++j) {
         const auto& part = true_body.parts[j];
@@ -369,7 +381,7 @@ struct MethodSummary {
   long unknown_missed = 0, protective_stops = 0;
   double min_hand_clearance = kInf, min_clearance_mujoco = kInf, max_growth = 0.0;
   long guarded_cycles = 0, guard_unknown_cycles = 0;
-  double max_guard_escape = -kInf;
+  double max_guard_escape = -kInf, max_occlusion_guard_escape = -kInf;
 };
 
 MethodSummary summarise(const std::string& method, const std::vector<RunStats>& all) {
@@ -400,6 +412,8 @@ MethodSummary summarise(const std::string& method, const std::vector<RunStats>& 
     m.guarded_cycles += r.guarded_cycles;
     m.guard_unknown_cycles += r.guard_unknown_cycles;
     m.max_guard_escape = std::max(m.max_guard_escape, r.max_guard_escape);
+    m.max_occlusion_guard_escape =
+        std::max(m.max_occlusion_guard_escape, r.max_occlusion_guard_escape);
   }
   if (m.runs > 0) {
     const double n = m.runs;
@@ -617,6 +631,10 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
                          n + ": how far a true part stuck out of its guarded capsule (<= 0: "
                              "always inside; -inf: never guarded)",
                          1e3 * m.max_guard_escape, "mm"});
+    r.metrics.push_back({n + "_max_occlusion_guard_escape_mm",
+                         n + ": the same from a scripted occlusion's begin to 1 s after its end "
+                             "(-inf: none, or nothing guarded then)",
+                         1e3 * m.max_occlusion_guard_escape, "mm"});
     r.metrics.push_back({n + "_min_clearance_feasible_mm",
                          n + ": smallest clearance in runs without infeasible cycles",
                          m.feasible_runs > 0 ? 1e3 * m.min_clearance_feasible : NAN, "mm"});
@@ -715,16 +733,18 @@ RunResult run_safety(const Scenario& s, const RunOptions& o) {
            "t_min_clearance_s,time_below_ds_s,progress_cycles,deviation_max_m,deviation_rms_m,"
            "infeasible_cycles,stop_cycles,constrained_cycles,guarded_cycles,"
            "guard_unknown_cycles,max_growth_m,fused_error_rms_m,fused_error_max_m,"
-           "occluded_error_max_m,lost_speed_max_m_s\n";
+           "occluded_error_max_m,lost_speed_max_m_s,max_guard_escape_m,t_max_guard_escape_s,"
+           "max_occlusion_guard_escape_m\n";
     for (const auto& st : stats)
       csv << fmt::format(
           "{},{},{:.5f},{:.5f},{:.5f},{:.3f},{:.3f},{:.4f},{:.5f},{:.5f},{},{},{},{},{},{:.4f},"
-          "{:.5f},{:.5f},{:.5f},{:.5f}\n",
+          "{:.5f},{:.5f},{:.5f},{:.5f},{:.5f},{:.3f},{:.5f}\n",
           st.method, st.seed, st.min_clearance, st.min_clearance_mujoco, st.min_hand_clearance,
           st.t_min_clearance, st.time_below_ds, st.cycles, st.deviation_max, st.deviation_rms,
           st.infeasible_cycles, st.stop_cycles, st.constrained_cycles, st.guarded_cycles,
           st.guard_unknown_cycles, st.max_growth, st.fused_error_rms, st.fused_error_max,
-          st.occluded_error_max, st.lost_speed_max);
+          st.occluded_error_max, st.lost_speed_max, st.max_guard_escape, st.t_max_guard_escape,
+          st.max_occlusion_guard_escape);
   }
   std::vector<Series> clearance, cycles, top, side;
   top.push_back({"nominal", {}, {}});
