@@ -15,7 +15,7 @@
 /// longer says anything useful: the person counts as unknown (the safety layer stops the robot)
 /// until the part is seen again.
 ///
-/// Carried on, not left behind (`extrapolate`, the default): a hand lost in the middle of a
+/// Carried on, not left behind (`extrapolate`, off by default): a hand lost in the middle of a
 /// reach keeps moving, and a capsule grown from where it was last seen soon contains the robot
 /// and pushes it straight along the hand's path. Each end point p of the part is also in the
 /// ball of its constant-velocity extrapolation,
@@ -45,7 +45,7 @@
 /// Speeds: ISO/TS 15066:2016 (and ISO 13855) use 1.6 m/s for the hand–arm approach speed in
 /// speed and separation monitoring when nothing better is known; that is the default.
 ///
-/// Held by the kinematic chain (`chain`, on when the guard is given the person's bone lengths):
+/// Held by the kinematic chain (`chain`, off by default; it needs the person's bone lengths):
 /// a hidden joint cannot be farther from a joint still seen fresh than the bones between them
 /// are long (a hidden hand is within forearm + hand length of the visible elbow). Each end
 /// point's ball above is intersected with the ball around the nearest fresh joint up the
@@ -79,8 +79,12 @@ namespace tandem::safety {
 
 /// The kinematic chain bound of a lost part (file comment).
 struct LostPartChainParams {
-  /// false: no chain bound (the speed ball / carried-on ball alone).
-  bool enabled = true;
+  /// true: the chain bound. Off by default: its assumption (the fresh joint's fused position
+  /// within the tracking margin) failed on the simulated people (a true hand 13 mm outside
+  /// after a 10.1-10.6 s loss, person 7; up to 0.22 m in the walk-in), and with the speed ball
+  /// it cut some mid-reach clearances (docs/safety-barriers.md). With `extrapolate: true` it
+  /// is what keeps a hand hidden mid-reach guarded (scenarios/safety-lost-hand-mid-reach.yaml).
+  bool enabled = false;
   /// m added per bone of the chain to the person's bone length (the reference lengths the
   /// fusion is given, sec. 6.4.3): the error of measuring a joint centre's distance on a person
   /// (estimate; the simulated people have exactly the reference lengths).

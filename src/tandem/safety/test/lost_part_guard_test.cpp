@@ -466,6 +466,7 @@ TEST_F(LostPartGuardTest, ChainBoundHoldsAHiddenHandWithinForearmReachOfTheSeenE
 TEST_F(LostPartGuardTest, ChainBoundMovesWithTheElbowAndIsOffWithoutBoneLengths) {
   const Vec3 v(0.4, -0.2, 0.1);
   LostPartParams p = speed_only();
+  p.chain.enabled = true;
   LostPartGuard g(p), none(p);
   g.set_bone_lengths(human.bone_length);
   model::HumanBody out0, out1, plain;
@@ -492,7 +493,9 @@ TEST_F(LostPartGuardTest, ChainBoundMovesWithTheElbowAndIsOffWithoutBoneLengths)
 }
 
 TEST_F(LostPartGuardTest, UpdateDoesNotAllocate) {
-  LostPartGuard g;
+  LostPartParams chained;
+  chained.chain.enabled = true;
+  LostPartGuard g(chained);
   g.set_bone_lengths(human.bone_length);
   model::HumanBody out;
   const model::HumanBody a = body(1.0, 0.0, false), b = body(1.2, 0.0, true);
