@@ -57,7 +57,9 @@ TEST(CartesianPd, ClosedLoopDoubleIntegratorConvergesToTheReference) {
     v += a * dt;
     X = integrate_twist(X, Twist::from_vector(v), dt);
   }
-  EXPECT_LT(pose_error(ref.pose, X).norm(), 1e-3);  // exp(-1.13 * 8) ~ 1e-4 of 1.1
+  // exp(-1.13 * 8) ~ 1e-4 of 1.1: measured 2.07e-4 (the slow root's mode starts above the
+  // initial error); 2x that.
+  EXPECT_LT(pose_error(ref.pose, X).norm(), 4e-4);
 }
 
 TEST(CartesianPd, NanGivesZeroAndDoesNotAllocate) {

@@ -173,7 +173,8 @@ TEST_F(PotentialFieldTest, ClampedByTheBoundsAndReducesPenetrationInClosedLoop) 
   };
   const double nominal = min_h(false), with_field = min_h(true);
   EXPECT_LT(nominal, -0.05);
-  EXPECT_GT(with_field, nominal + 0.05);
+  // Measured +37.1 mm (nominal -205 mm): the field keeps the whole safety distance here.
+  EXPECT_GT(with_field, 0.0);
   std::printf("potential field, static arm: min h %.4f m (nominal %.4f m)\n", with_field, nominal);
 }
 

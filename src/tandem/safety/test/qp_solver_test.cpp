@@ -580,7 +580,9 @@ TEST(QpSolver, WarmStartCutsIterationsOnADriftingSequence) {
             << active / kCycles << "), max rel. difference " << max_diff << "\n";
   EXPECT_LE(max_diff, 1e-9);
   EXPECT_GT(active / kCycles, 1.0);
-  EXPECT_LT(2 * it_warm, it_cold);
+  // Measured 16 warm iterations against 32 040 cold (0.05 %): the drift per cycle rarely
+  // changes the active set. Under 1 % of the cold iterations.
+  EXPECT_LT(100 * it_warm, it_cold);
 }
 
 TEST(QpSolver, ResetForgetsTheActiveSet) {

@@ -231,7 +231,9 @@ TEST_F(SafetyFilterTest, ConstrainedSolutionsKeepEveryBarrierAndBound) {
   }
   EXPECT_GT(constrained, 500);  // the scenario does exercise the barriers
   EXPECT_GT(checked_rows, 10000);
-  EXPECT_LT(infeasible, 125);  // under 5 % of the cycles
+  // With gamma = 5 the QP stays feasible here (measured 0 of 2500 cycles; the same pressing arm
+  // in ClosedLoopKeeps... has no fallback cycle either): every cycle is checked above.
+  EXPECT_EQ(infeasible, 0);
 }
 
 /// Closed loop at 1 kHz on a kinematic UR5 (q, q̇ ← the command), nominal from the PD of
@@ -321,8 +323,10 @@ TEST_F(SafetyFilterTest, ClosedLoopKeepsTheMarginWhileTheNominalMotionWouldColli
   const LoopResult still_safe = run(defaults, true, still, goal, 5.5);
   const LoopResult still_early = run(early, true, still, goal, 5.5);
   EXPECT_LT(still_nominal.min_h, -0.05);  // unfiltered, the robot would run through the arm
-  EXPECT_GE(still_safe.min_h, -0.01);     // acceptance: h >= -1 cm
-  EXPECT_GE(still_early.min_h, -0.01);
+  // Acceptance: h >= -1 cm. Measured (deterministic): gamma 30 -0.33 mm (it lets the arm come
+  // to D_s), gamma 5 +5.5 mm; the limits hold those to 2 mm and to D_s itself.
+  EXPECT_GE(still_safe.min_h, -0.002);
+  EXPECT_GE(still_early.min_h, 0.0);
   EXPECT_GT(still_safe.constrained_cycles, 100);
 
   // 2. The forearm moves into the robot's way at 0.1 m/s while the robot comes, and stays.
@@ -332,7 +336,7 @@ TEST_F(SafetyFilterTest, ClosedLoopKeepsTheMarginWhileTheNominalMotionWouldColli
   const LoopResult coming_nominal = run(defaults, false, coming, goal, 5.5);
   const LoopResult coming_early = run(early, true, coming, goal, 5.5);
   EXPECT_LT(coming_nominal.min_h, -0.05);
-  EXPECT_GE(coming_early.min_h, -0.01);
+  EXPECT_GE(coming_early.min_h, 0.0);  // acceptance -1 cm; measured +1.0 mm
 
   // 3. The robot holds its pose; a forearm comes down onto its forearm link at 0.15 m/s and
   //    stays there (4 cm into the robot's capsule): the robot must give way at the person's
@@ -347,7 +351,7 @@ TEST_F(SafetyFilterTest, ClosedLoopKeepsTheMarginWhileTheNominalMotionWouldColli
   const LoopResult hold_nominal = run(defaults, false, falling, tip0.position, 4.0);
   const LoopResult hold_early = run(early, true, falling, tip0.position, 4.0);
   EXPECT_LT(hold_nominal.min_h, -0.1);
-  EXPECT_GE(hold_early.min_h, -0.01);
+  EXPECT_GE(hold_early.min_h, 0.0);  // acceptance -1 cm; measured +9.0 mm
   EXPECT_EQ(hold_early.fallback_cycles, 0);
 
   // With γ = 30 (table 6.1) the barrier lets a person who moves towards the robot come to
