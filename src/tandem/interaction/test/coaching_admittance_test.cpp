@@ -94,7 +94,7 @@ TEST(CoachingAdmittance, BrakingDamperOfEq429ShapesTheCorrectingSpeed) {
     ca.update({fx(2.5), r, false, kDt}, out);
     if (j >= 2000) sum += out.admittance.velocity[0];
   }
-  EXPECT_NEAR(sum / 1000.0, 0.2, 2e-3);
+  EXPECT_NEAR(sum / 1000.0, 0.2, 5e-4);  // measured 0.11 mm/s off: the switching's ripple
   // Slow guiding (1 N: terminal 1/7 m/s < X): the damper is off.
   for (int j = 0; j < 3000; ++j) ca.update({fx(1.0), r, false, kDt}, out);
   EXPECT_FALSE(out.braking);

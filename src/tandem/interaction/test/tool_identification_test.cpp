@@ -122,57 +122,70 @@ TEST(ToolIdentification, ExcitationDerivativesAreConsistent) {
   }
 }
 
+// Two noise seeds (the fresh log of the last check on seed + 1). The limits beside each check
+// are from seeds 40-51 (12 logs), measured with the worst of them.
 TEST(ToolIdentification, RecoversSprayGunFromDynamicExcitation) {
   const Body b = spray_gun();
-  const auto log = dynamic_log(b, 42);
-  double max_w = 0, max_alpha = 0, max_a = 0;
-  for (const auto& s : log) {
-    max_w = std::max(max_w, s.motion.angular_velocity.norm());
-    max_alpha = std::max(max_alpha, s.motion.angular_acceleration.norm());
-    max_a = std::max(max_a, s.motion.acceleration.norm());
-  }
-  const ToolFit fit = identify_tool(log);
-  const double mass_err = std::abs(fit.mass - b.m) / b.m;
-  const double com_err = (fit.com - b.c).norm();
-  const double offset_f_err = (fit.offset.force - kOffset.force).norm();
-  const double offset_t_err = (fit.offset.torque - kOffset.torque).norm();
-  const double inertia_err = (fit.inertia_com - b.Ic).norm() / b.Ic.norm();
-  std::printf(
-      "[ measured ] max |w| %.2f rad/s, |alpha| %.2f rad/s^2, |a| %.2f m/s^2\n"
-      "[ measured ] mass error %.4f %%, COM error %.4f mm, offset error %.4f N / %.5f N·m, "
-      "inertia-about-COM rel. error %.2f %%\n"
-      "[ measured ] residual rms %.4f N, %.5f N·m, rank %d, physical %d\n",
-      max_w, max_alpha, max_a, 100 * mass_err, 1e3 * com_err, offset_f_err, offset_t_err,
-      100 * inertia_err, fit.residual_force_rms, fit.residual_torque_rms, fit.rank, fit.physical);
-  EXPECT_EQ(fit.samples, log.size());
-  EXPECT_EQ(fit.rank, 16);
-  EXPECT_TRUE(fit.physical);
-  EXPECT_LT(mass_err, 0.02);  // issue acceptance: 2 %
-  EXPECT_LT(com_err, 0.005);  // issue acceptance: 5 mm
-  EXPECT_LT(offset_f_err, 0.05);
-  EXPECT_LT(offset_t_err, 0.005);
-  EXPECT_LT(inertia_err, 0.25);
-  // Residuals are the noise (the model is exact): the fit neither under- nor over-fits.
-  EXPECT_NEAR(fit.residual_force_rms, kForceNoise, 0.1 * kForceNoise);
-  EXPECT_NEAR(fit.residual_torque_rms, kTorqueNoise, 0.1 * kTorqueNoise);
-  // The reported standard errors explain the actual errors (within 5 sigma).
-  for (int i = 0; i < 4; ++i) {
+  for (const std::uint64_t seed : {42u, 44u}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const auto log = dynamic_log(b, seed);
+    double max_w = 0, max_alpha = 0, max_a = 0;
+    for (const auto& s : log) {
+      max_w = std::max(max_w, s.motion.angular_velocity.norm());
+      max_alpha = std::max(max_alpha, s.motion.angular_acceleration.norm());
+      max_a = std::max(max_a, s.motion.acceleration.norm());
+    }
+    const ToolFit fit = identify_tool(log);
+    const double mass_err = std::abs(fit.mass - b.m) / b.m;
+    const double com_err = (fit.com - b.c).norm();
+    const double offset_f_err = (fit.offset.force - kOffset.force).norm();
+    const double offset_t_err = (fit.offset.torque - kOffset.torque).norm();
+    const double inertia_err = (fit.inertia_com - b.Ic).norm() / b.Ic.norm();
+    std::printf(
+        "[ measured ] max |w| %.2f rad/s, |alpha| %.2f rad/s^2, |a| %.2f m/s^2\n"
+        "[ measured ] mass error %.4f %%, COM error %.4f mm, offset error %.4f N / %.5f N·m, "
+        "inertia-about-COM rel. error %.2f %%\n"
+        "[ measured ] residual rms %.4f N, %.5f N·m, rank %d, physical %d\n",
+        max_w, max_alpha, max_a, 100 * mass_err, 1e3 * com_err, offset_f_err, offset_t_err,
+        100 * inertia_err, fit.residual_force_rms, fit.residual_torque_rms, fit.rank, fit.physical);
+    EXPECT_EQ(fit.samples, log.size());
+    EXPECT_EQ(fit.rank, 16);
+    EXPECT_TRUE(fit.physical);
+    // The issue's acceptance (2 %, 5 mm) is far above what the fit does (worst 0.0044 % and
+    // 9.3 um); the 5-sigma check below holds mass and COM to what the noise allows.
+    EXPECT_LT(mass_err, 0.02);
+    EXPECT_LT(com_err, 0.005);
+    EXPECT_LT(offset_f_err, 0.003);  // measured worst 1.18 mN
+    EXPECT_LT(offset_t_err, 3e-4);   // measured worst 0.108 mN·m
+    EXPECT_LT(inertia_err, 0.01);    // measured worst 0.38 %
+    // Residuals are the noise (the model is exact): the fit neither under- nor over-fits. The
+    // sample RMS of 30 000 noise values has a relative spread of 1/sqrt(60 000) = 0.41 %; 2 % is
+    // 5 of those (measured worst 0.93 % force, 0.63 % torque).
+    EXPECT_NEAR(fit.residual_force_rms, kForceNoise, 0.02 * kForceNoise);
+    EXPECT_NEAR(fit.residual_torque_rms, kTorqueNoise, 0.02 * kTorqueNoise);
+    // The reported standard errors explain the actual errors (within 5 sigma), all ten
+    // parameters (measured worst 2.97 sigma).
     const InertialVector truth = make_inertial_vector(b.m, b.c, b.Ic);
-    EXPECT_LT(std::abs(fit.phi[i] - truth[i]), 5 * fit.phi_stddev[i] + 1e-12) << i;
-    EXPECT_TRUE(std::isfinite(fit.phi_stddev[i]));
+    for (int i = 0; i < 10; ++i) {
+      EXPECT_LT(std::abs(fit.phi[i] - truth[i]), 5 * fit.phi_stddev[i] + 1e-12) << i;
+      EXPECT_TRUE(std::isfinite(fit.phi_stddev[i]));
+    }
+    // The fitted tool compensates a fresh log of the same tool to the noise level.
+    ToolCompensation comp(fit.phi, {});
+    ASSERT_EQ(comp.set_offset(fit.offset), Status::ok);
+    const auto fresh = dynamic_log(b, seed + 1);
+    double worst = 0.0;
+    for (const auto& s : fresh) {
+      ContactEstimate est;
+      ASSERT_EQ(comp.contact(s.reading_S, s.motion, est), Status::ok);
+      worst = std::max(worst, est.raw.force.norm());
+    }
+    std::printf("[ measured ] fresh log, worst |contact force| with the fitted tool %.3f N\n",
+                worst);
+    // The largest of 10 000 noise vectors (0.05 N per axis) is about 5 sigma, 0.25 N: measured
+    // worst 0.278 N; 0.35 N is 7 sigma.
+    EXPECT_LT(worst, 0.35);
   }
-  // The fitted tool compensates a fresh log of the same tool to the noise level.
-  ToolCompensation comp(fit.phi, {});
-  ASSERT_EQ(comp.set_offset(fit.offset), Status::ok);
-  const auto fresh = dynamic_log(b, 43);
-  double worst = 0.0;
-  for (const auto& s : fresh) {
-    ContactEstimate est;
-    ASSERT_EQ(comp.contact(s.reading_S, s.motion, est), Status::ok);
-    worst = std::max(worst, est.raw.force.norm());
-  }
-  std::printf("[ measured ] fresh log, worst |contact force| with the fitted tool %.3f N\n", worst);
-  EXPECT_LT(worst, 0.5);
 }
 
 TEST(ToolIdentification, StaticExcitationIsRankDeficient) {

@@ -57,8 +57,10 @@ TEST(Walkthrough, PushMovesTheTcpAlongTheForce) {
   for (int k = 0; k < 500; ++k) ASSERT_TRUE(usable(rig.step({0, 4, 0}, out)));
   const Vec3 moved = rig.truth->kinematics().fk(rig.q).position - start;
   // 4 N (3 N past the 1 N dead-band) on M = 1 kg, D = 4 N s/m for 0.5 s: 0.75 (0.5 - 0.25 (1 - e^-2)) = 0.21 m.
-  EXPECT_NEAR(moved.y(), 0.75 * (0.5 - 0.25 * (1 - std::exp(-2.0))), 0.01);
-  EXPECT_LT(std::abs(moved.x()) + std::abs(moved.z()), 0.02 * moved.y());
+  // Measured 0.10 mm off (the 1 ms steps against the closed form), and 1.9e-8 m across the
+  // force (the rig's tool model is the controller's, so nothing leaks into x or z).
+  EXPECT_NEAR(moved.y(), 0.75 * (0.5 - 0.25 * (1 - std::exp(-2.0))), 5e-4);
+  EXPECT_LT(std::abs(moved.x()) + std::abs(moved.z()), 1e-6);
   EXPECT_TRUE(out.guiding);
 }
 
