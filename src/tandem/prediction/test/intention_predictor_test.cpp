@@ -337,7 +337,8 @@ TEST(IntentionPredictor, BadFramesAreSkippedAndCounted) {
   ASSERT_EQ(a.decisions.size(), 1u);
   ASSERT_EQ(b.decisions.size(), 1u);
   EXPECT_EQ(b.decisions[0].intention, a.decisions[0].intention);
-  EXPECT_NEAR(b.decisions[0].rms, a.decisions[0].rms, 0.01);
+  // Measured 0.057 mm apart: only the interpolated dropouts differ from the clean stream.
+  EXPECT_NEAR(b.decisions[0].rms, a.decisions[0].rms, 5e-4);
 }
 
 TEST(IntentionPredictor, ALongGapAbandonsTheMovementWithoutADecision) {

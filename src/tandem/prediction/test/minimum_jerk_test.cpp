@@ -88,7 +88,10 @@ TEST(MinimumJerk, FitRecoversTheFinalTimeWithinOnePercentOnNoiseFreeMovements) {
       const double rel = std::abs(f.final_time - (ti + T)) / T;
       worst = std::max(worst, rel);
       EXPECT_LT(rel, 0.01) << "trial " << trial << " n " << n << " T " << T;
-      EXPECT_LT(f.rms, 1e-3);
+      // Tighter than the 1 %: within Brent's tolerance on t_f (1e-4 s; measured worst 1.7e-5 s
+      // over the 180 fits), and the residual RMS (measured worst 1.3e-5 m) within 7x of that.
+      EXPECT_LT(std::abs(f.final_time - (ti + T)), p.tolerance) << "trial " << trial << " n " << n;
+      EXPECT_LT(f.rms, 1e-4);
       EXPECT_NEAR((f.final_position - robot.position(f.final_time)).norm(), 0.0, 1e-12);
     }
   }

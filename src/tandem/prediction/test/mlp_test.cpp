@@ -32,32 +32,38 @@ TEST(Mlp, ForwardIsReluThenAffine) {
   EXPECT_EQ(net.sizes(), (std::vector<int>{2, 3, 1}));
 }
 
+// Three draws of data, initial weights and shuffling (seed s: data s, weights s - 2, shuffle
+// s - 4). The limits are from s = 5..12: train RMSE 0.011-0.022, validation 0.011-0.026,
+// untrained 0.62-1.14.
 TEST(Mlp, AdamLearnsALinearMapAndASmoothNonlinearOne) {
-  // Independent truth: the generating functions, on held-out samples.
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-1, 1);
-  const int N = 600;
-  MatX X(3, N), Y(2, N);
-  for (int i = 0; i < N; ++i) {
-    for (int r = 0; r < 3; ++r) X(r, i) = u(rng);
-    Y(0, i) = 0.5 * X(0, i) - X(1, i) + 0.2;
-    Y(1, i) = std::abs(X(2, i)) - 0.5 * X(0, i) * X(0, i);
+  for (const unsigned seed : {5u, 6u, 7u}) {
+    // Independent truth: the generating functions, on held-out samples.
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const int N = 600;
+    MatX X(3, N), Y(2, N);
+    for (int i = 0; i < N; ++i) {
+      for (int r = 0; r < 3; ++r) X(r, i) = u(rng);
+      Y(0, i) = 0.5 * X(0, i) - X(1, i) + 0.2;
+      Y(1, i) = std::abs(X(2, i)) - 0.5 * X(0, i) * X(0, i);
+    }
+    Mlp net({3, 32, 2}, seed - 2);
+    TrainParams p;
+    p.epochs = 150;
+    p.batch_size = 32;
+    p.learning_rate = 3e-3;
+    p.seed = seed - 4;
+    const TrainResult r = train_mlp(net, X, Y, p);
+    EXPECT_LT(r.train_rmse, 0.03) << "seed " << seed;
+    EXPECT_LT(r.validation_rmse, 0.035) << "seed " << seed;
+    EXPECT_EQ(r.train_samples + r.validation_samples, N);
+    // Untrained baseline for comparison: the same architecture, no training.
+    Mlp untrained({3, 32, 2}, seed - 2);
+    TrainParams none = p;
+    none.epochs = 1;
+    none.learning_rate = 1e-12;
+    EXPECT_GT(train_mlp(untrained, X, Y, none).train_rmse, 20 * r.train_rmse) << "seed " << seed;
   }
-  Mlp net({3, 32, 2}, 3);
-  TrainParams p;
-  p.epochs = 150;
-  p.batch_size = 32;
-  p.learning_rate = 3e-3;
-  const TrainResult r = train_mlp(net, X, Y, p);
-  EXPECT_LT(r.train_rmse, 0.05);
-  EXPECT_LT(r.validation_rmse, 0.07);
-  EXPECT_EQ(r.train_samples + r.validation_samples, N);
-  // Untrained baseline for comparison: the same architecture, no training.
-  Mlp untrained({3, 32, 2}, 3);
-  TrainParams none = p;
-  none.epochs = 1;
-  none.learning_rate = 1e-12;
-  EXPECT_GT(train_mlp(untrained, X, Y, none).train_rmse, 5 * r.train_rmse);
 }
 
 TEST(Mlp, TrainingIsDeterministicForASeed) {
