@@ -103,7 +103,7 @@ TEST(LineSimulation, OeDtwPredictsHumanFinishBetterThanTheNominalDuration) {
     dtw += c.prediction_abs_error_sum;
     nominal += c.nominal_abs_error_sum;
   }
-  EXPECT_LT(dtw, 0.7 * nominal);
+  EXPECT_LT(dtw, 0.4 * nominal);  // measured 0.29 (3913 s against 13 331 s over the 10 seeds)
 }
 
 // The end estimates a live view shows (CycleMetrics::end_estimates): each belongs to a person's
@@ -141,7 +141,10 @@ TEST(LineSimulation, EndEstimatesFollowTheRunningHumanTaskTowardsItsEnd) {
   ASSERT_GT(tasks, 20);
   std::printf("last OE-DTW estimate before the end: mean error %.2f s, nominal %.2f s (%d tasks)\n",
               last_error / tasks, nominal_error / tasks, tasks);
-  EXPECT_LT(last_error, 0.1 * nominal_error);  // measured 0.05 s against 4.16 s: the last tick is one tracker period before the end
+  // Measured 0.048 s against 4.16 s (30 tasks, seeds 1-10): the last tick is less than one tracker
+  // period before the end, and the pace so far is the task's (uniform time-scaling here).
+  EXPECT_LT(last_error / tasks, p.sample_period);
+  EXPECT_LT(last_error, 0.02 * nominal_error);
 }
 
 // Layer 2 on people whose pace varies within a task (pauses and speed changes along the hand
@@ -195,9 +198,10 @@ TEST(LineSimulation, OeDtwUnderUniformAndVaryingPaceWithinATask) {
   const PaceFigures& u = f[0][0];
   const PaceFigures& v = f[1][1];
   // Uniform time-scaling: the rate estimate is exact but for the match's quantisation (0.1 s
-  // samples, scaled by the pace) and the 5 mm tracker noise: measured 0.18 s (nominal 3.2 s).
-  EXPECT_LT(u.dtw_error, 0.5);
-  EXPECT_LT(u.dtw_error, 0.2 * u.nominal_error);
+  // samples, scaled by the pace) and the 5 mm tracker noise: measured 0.176 s (nominal 3.24 s,
+  // seeds 1-20); 0.25 s is 2.5 tracker periods.
+  EXPECT_LT(u.dtw_error, 0.25);
+  EXPECT_LT(u.dtw_error, 0.1 * u.nominal_error);
   // Pace varying within the task: the remaining time is scaled by the pace so far, which the
   // rest of the task does not keep (oe_dtw_test's KnownAnswerForAPauseAtTheStart): measured
   // 4.8 s, 27x the uniform case; still about half the nominal-duration error (10.3 s).
