@@ -44,4 +44,9 @@ guiding:
         velocity_bounds: [2.3, 2.3, 2.3, 6, 6, 6]   # KUKA LWR 4+ (thesis sec. 3.5)
         weights: [1, 0, 0, 0, 0, 0]                 # one DOF: all the tank's energy to x
 checks:
+  # The acceptance of issue 4: every oscillating stretch over within 0.5 s (the thesis's times to
+  # stability after the first oscillation are 0.48 s and 0.77 s, sec. 3.5.3). Measured: no stretch
+  # at all on seeds 1-6 (longest_oscillation_s 0); 0.294 s with the worst-case tank draw; the
+  # fixed loop 2.5-2.8 s (docs/energy-tank-and-index.md). Not tighter: 0 is what the goldens
+  # (tests/golden) hold, and this check is the acceptance, which a stretch under 0.5 s still meets.
   max_oscillation_time: 0.5

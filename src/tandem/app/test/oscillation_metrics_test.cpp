@@ -22,7 +22,7 @@ TEST(OscillationMetrics, FindsTheBurstItsFrequencyAndItsEnd) {
   ASSERT_EQ(e.size(), 1u);
   EXPECT_NEAR(e[0].onset, 2.0, 0.06);
   EXPECT_NEAR(e[0].end, 3.0, 0.06);
-  EXPECT_NEAR(e[0].frequency_hz, 10.0, 0.5);
+  EXPECT_NEAR(e[0].frequency_hz, 10.0, 0.1);  // measured 10.03 Hz
   EXPECT_TRUE(e[0].ended);
 }
 

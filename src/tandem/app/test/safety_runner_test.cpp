@@ -54,8 +54,11 @@ TEST(SafetyRunner, TrackedPersonReportsTheFusedError) {
   o.runs_root = temp_runs("tracked");
   o.progress = false;
   const RunResult r = run_safety(s, o);
+  // Within the margin the barriers add to the body radii for it (tracking_margin, 50 mm):
+  // measured 42.6 mm here (walking in), 31.5-31.8 mm over the whole scenario on seeds 1-3
+  // (tests/golden/safety-pick-place-seed*.json).
   EXPECT_GT(r.metric("fused_error_rms_mm"), 1.0);
-  EXPECT_LT(r.metric("fused_error_rms_mm"), 60.0);
+  EXPECT_LT(r.metric("fused_error_rms_mm"), 1e3 * s.safety.tracking_margin);
   EXPECT_TRUE(std::filesystem::exists(r.folder / "tracking.svg"));
 }
 
@@ -90,7 +93,9 @@ TEST(SafetyRunner, OneCameraOccludedKeepsTheDistanceWithTheLargerMargin) {
   const RunResult with = run_safety(s, o);
   const double ds = s.safety.filter.barriers.barrier.safety_distance;
   EXPECT_GT(with.metric("occluded_error_max_mm"), 1.0);
-  EXPECT_LT(with.metric("occluded_error_max_mm"), 300.0);
+  // Measured 118.1 mm, the same on seeds 1-3 (tests/golden/safety-occlusion-seed*.json): the
+  // ~12 cm the 10 cm single-camera margin is sized for (scenarios/safety-occlusion.yaml).
+  EXPECT_LT(with.metric("occluded_error_max_mm"), 150.0);
   EXPECT_GE(with.metric("cbf_min_clearance_mm"), 1e3 * ds - 10.0);
   EXPECT_TRUE(with.passed()) << (with.failed_checks.empty() ? "" : with.failed_checks.front());
   // Before the lost-part guard (issue 15) the two-camera margin throughout let these people
@@ -114,6 +119,8 @@ TEST(SafetyRunner, BothCamerasLostStopsTheRobot) {
   const RunResult r = run_safety(s, o);
   EXPECT_GT(r.metric("cbf_stop_cycles"), 1000);  // about 2 s - the camera timeout
   EXPECT_GT(r.metric("cbf_speed_before_lost"), 0.05);  // it was moving when the cameras went blind
+  // 1 cm/s is "at rest" throughout (the runner's check, docs/prediction-closed-loop.md); measured
+  // 0.02-0.49 mm/s on seeds 1-3 (tests/golden/safety-cameras-lost-seed*.json).
   EXPECT_LT(r.metric("cbf_lost_speed_max"), 0.01);
   EXPECT_EQ(r.metric("cbf_unknown_missed"), 0);
   EXPECT_TRUE(r.passed());

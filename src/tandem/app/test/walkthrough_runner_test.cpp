@@ -47,7 +47,7 @@ TEST(WalkthroughScenario, TeachPlayBackAndCompensateAtPaintingSpeed) {
 }
 
 // A sensor drifting 2 N over 60 s: the contact estimate is off by the drift until re-zeroed at
-// rest with the tool attached (eq. 2.7), then within 0.5 N.
+// rest with the tool attached (eq. 2.7), then within 0.25 N.
 TEST(WalkthroughScenario, ReZeroingRemovesSensorDrift) {
   const auto robot = model::load_robot(model::find_robot_file("ur5"));
   const auto tool = model::load_tool(model::find_tool_file("spray_gun"));
@@ -76,8 +76,10 @@ TEST(WalkthroughScenario, ReZeroingRemovesSensorDrift) {
   sensing.zero(cell.read_joint_state().q, cell.read_ft());
   const double after = error_now();
   std::printf("  drift error before re-zero %.3f N, after %.3f N\n", before, after);
-  EXPECT_NEAR(before, 2.0, 0.2);
-  EXPECT_LE(after, 0.5);
+  // Measured 2.027 N before and 0.083 N after (the 0.1 s average of the sensor noise and what
+  // the sensor drifts in that time).
+  EXPECT_NEAR(before, 2.0, 0.1);
+  EXPECT_LE(after, 0.25);
 }
 
 }  // namespace

@@ -35,7 +35,8 @@ TEST(WorkerLatency, APlaybackBuiltWithinThePauseLeavesTheRunUnchanged) {
   EXPECT_NEAR(beyond.metric("sim_time_s") - now.metric("sim_time_s"), 0.502, 1e-6);
   EXPECT_EQ(beyond.metric("taught_samples"), now.metric("taught_samples"));
   EXPECT_EQ(beyond.metric("playback_duration_s"), now.metric("playback_duration_s"));
-  EXPECT_NEAR(beyond.metric("playback_path_error_rms_mm"), now.metric("playback_path_error_rms_mm"), 0.01);
+  // Measured 5.5e-14 mm apart: the same playback 0.502 s later (rounding of the shifted times).
+  EXPECT_NEAR(beyond.metric("playback_path_error_rms_mm"), now.metric("playback_path_error_rms_mm"), 1e-9);
 }
 
 // The coaching stage builds the joined path of a release on the worker lane. With latency 0 it
