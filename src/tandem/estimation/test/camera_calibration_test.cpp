@@ -208,9 +208,11 @@ TEST(CameraCalibration, CalibratesTheSimulatedCell) {
         1e3 * fit.rms_residual, 1e3 * fit.max_residual, 1e3 * et, er / kDeg, 1e3 * et_b);
     EXPECT_LT((X_R_KA.position - cam_a.true_pose().position).norm(), 1e-9);
     if (!noisy) {  // only the interpolation of moving joints between the cameras' stamps
-      EXPECT_LT(et, 0.002);
-      EXPECT_LT(er, 0.1 * kDeg);
-      EXPECT_LT(fit.rms_residual, 0.005);
+      // Measured 7.2 um, 6.2e-6 rad and 0.33 mm (deterministic: no noise); the acceptance is
+      // 1 mm and 0.1 deg (RecoversAKnownTransformFromExactPoints).
+      EXPECT_LT(et, 2e-5);
+      EXPECT_LT(er, 2e-5);
+      EXPECT_LT(fit.rms_residual, 0.001);
     } else {
       EXPECT_LT(et, 0.01);
       EXPECT_LT(er, 0.5 * kDeg);

@@ -180,7 +180,8 @@ TEST(SkeletonFusion, Table61ThresholdsRejectImpossibleJumpsOnly) {
   EXPECT_EQ(fusion.counters().rejected_positions, model::kSkeletonJoints);
   FusedSkeleton after;
   fusion.predict_to(t, after);
-  EXPECT_LT((after.joints[0].position - Vec3(x, 0, 1)).norm(), 0.01);
+  // Measured 2.6e-8 m: the rejected frame leaves the prediction, exact at constant velocity.
+  EXPECT_LT((after.joints[0].position - Vec3(x, 0, 1)).norm(), 1e-6);
   // An orientation flip by 180° is rejected; a slow turn is not.
   t += dt;
   x += v * dt;
@@ -672,7 +673,8 @@ TEST(SkeletonFusionCell, SkeletonBonesMeasureAndCorrectTheLinkLengths) {
   fusion.predict_to(f.stamp, out);
   plain.predict_to(f.stamp, out_plain);
   const double L = person.bone_lengths()[9];
-  EXPECT_NEAR((out.joints[hand].position - out.joints[wrist].position).norm(), L, 0.004);
+  // Measured 5e-8 m off: the correction puts the hand back at the reference length.
+  EXPECT_NEAR((out.joints[hand].position - out.joints[wrist].position).norm(), L, 1e-6);
   EXPECT_GT((out_plain.joints[hand].position - out_plain.joints[wrist].position).norm(), L + 0.01);
   std::array<double, kSkeletonBones> bad{};
   EXPECT_THROW(fusion.set_reference_lengths(bad), ConfigError);
