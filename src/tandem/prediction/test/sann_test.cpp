@@ -228,6 +228,18 @@ TEST(Sann, AdaptationReducesTheErrorOnAnotherPerson) {
   EXPECT_LT(after, 0.97 * before) << "offline " << before << " m, adapted " << after << " m";
   EXPECT_GT(adaptive.adaptations(), 100);
   EXPECT_EQ(fixed.adaptations(), 0);
+  // Eleven more such people (seeds 3-13, the same offline network): the 3 % above is not every
+  // person's (measured adapted / offline 0.904-0.982, seed 13 the worst), but the adaptation
+  // makes none worse and the mean 0.940 (seed 2 included).
+  double sum = after / before;
+  for (std::uint32_t seed = 3; seed <= 13; ++seed) {
+    const auto person = people(seed, 0.35, 0.5, 0.3, 0.05, 15);
+    SemiAdaptiveNet f(m, rp), a(m, rp);
+    const double off = prediction_rmse(f, person, false), on = prediction_rmse(a, person, true);
+    EXPECT_LT(on, off) << "seed " << seed;
+    sum += on / off;
+  }
+  EXPECT_LT(sum / 12, 0.96);
 }
 
 TEST(Sann, OnlineStepsAllocateNothing) {
