@@ -36,6 +36,18 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#if defined(__SANITIZE_ADDRESS__)
+// Under make test-sanitize: Fast DDS 2.9 itself (Debian's libfastrtps, not instrumented) deletes
+// a DataReader's StatisticsReaderImpl (allocated as 64 bytes) through ~RTPSReader as a 56-byte
+// object, which ASan's sized operator delete reports as new-delete-type-mismatch at every
+// delete_datareader (DdsInterop.FastDdsDecodesTandemsJointStatesAndWrenches and
+// .TandemRunDdsReachesAFastDdsReader failed with it). The defect is in the library, not in this
+// peer; only that one check is off, the rest of ASan (and ASAN_OPTIONS) still applies here.
+extern "C" __attribute__((visibility("default"), used)) const char* __asan_default_options() {
+  return "new_delete_type_mismatch=0";
+}
+#endif
+
 using namespace eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::InstanceHandle_t;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
