@@ -139,6 +139,14 @@ foreach(golden ${TANDEM_GOLDEN_SUMMARIES})
                    -DGOLDEN_CSV=${golden_csv}
                    -P ${PROJECT_SOURCE_DIR}/tests/golden/compare.cmake)
   set_tests_properties(${test_name} PROPERTIES LABELS "${labels}" TIMEOUT 900)
+  # Under the sanitizers a cell-assembly run's budgeted layer-1 re-plans (0.1 s of wall time,
+  # replan.budget) run out of time: measured p50 138 ms under ASan against 2.6 ms in Release, so
+  # CBC hands back its incumbent with a gap (0.086) and the run takes another course (3 re-plans
+  # instead of 2). The comparison with the Release golden would measure the slowdown, not the
+  # code; ctest lists the test as Not Run (Disabled) there. README.md, "make test-sanitize".
+  if(TANDEM_SANITIZE AND stem MATCHES "^cell-assembly")
+    set_tests_properties(${test_name} PROPERTIES DISABLED TRUE)
+  endif()
 endforeach()
 
 # Node tests (web/test/*.test.cjs): our MCAP logs, Foxglove WebSocket server and page checked with
