@@ -47,7 +47,11 @@ $(SANITIZE_DIR)/CMakeCache.txt: | deps
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1" \
 	  -DTANDEM_SANITIZE=$(SANITIZE) -DTANDEM_BENCH=OFF $(CMAKE_FLAGS)
 
-test-sanitize: $(SANITIZE_DIR)/CMakeCache.txt
+# The node tests find their npm packages under <build dir>/npm: the sanitized build uses those
+# `make deps` put into $(BUILD_DIR) (without them node.mcap, .live-protocol and .page failed with
+# "Cannot find module").
+test-sanitize: deps $(SANITIZE_DIR)/CMakeCache.txt
+	ln -sfn $(abspath $(BUILD_DIR))/npm $(SANITIZE_DIR)/npm
 	$(SANITIZE_ENV) cmake --build $(SANITIZE_DIR) -j $(JOBS) --target $(SANITIZE_TARGETS)
 	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_FLAGS)
 
