@@ -55,8 +55,13 @@ test-sanitize: deps $(SANITIZE_DIR)/CMakeCache.txt
 	$(SANITIZE_ENV) cmake --build $(SANITIZE_DIR) -j $(JOBS) --target $(SANITIZE_TARGETS)
 	$(SANITIZE_ENV) ctest --test-dir $(SANITIZE_DIR) --output-on-failure -j $(JOBS) $(SANITIZE_CTEST_FLAGS)
 
+# Also left out of the CI stage (they run in `make test`, and in the whole `make test-sanitize`):
+# the tests whose time is CBC's (not instrumented) under wall-time budgets: 50 s of the stage's
+# 224 s of test time for little instrumented code, which the other Replan/LineSimulation tests run.
+SANITIZE_CI_SKIP = _NOT_BUILT|Replan.WithinTwoPercentOfTheOptimumOnFiftyRandomInstances|Replan.OneMillisecondBudgetReturnsTheIncumbentWithItsGap|Replan.NeverWorseThanItsIncumbentWhateverTheBudget|LineSimulation.SameCyclesAsBeforeTheCoordinatorExtraction
+
 test-sanitize-ci:
-	$(MAKE) test-sanitize SANITIZE_TARGETS="$(SANITIZE_CI_TARGETS)" SANITIZE_CTEST_FLAGS="-LE 'app|full|golden|node' -E _NOT_BUILT"
+	$(MAKE) test-sanitize SANITIZE_TARGETS="$(SANITIZE_CI_TARGETS)" SANITIZE_CTEST_FLAGS="-LE 'app|full|golden|node' -E '$(SANITIZE_CI_SKIP)'"
 
 bench: build
 	./$(BUILD_DIR)/bench/tandem_bench $(BENCH_FLAGS)

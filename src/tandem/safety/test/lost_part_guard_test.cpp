@@ -248,12 +248,13 @@ TEST(ClosestBallOfLens, HoldsTheIntersectionOfTheTwoBalls) {
       ASSERT_LE((p - lens.centre).norm(), lens.radius + 1e-12) << n;
       ++inside;
     }
-    // Continuity: a 1 µm move of the second centre moves the answer by about as much.
+    // Continuity: a 1 µm move of the second centre moves the answer by about as much (worst
+    // over these 300 lenses 4.0e-6 m: the lens's corner amplifies it; 2e-5 leaves 5x).
     const Ball moved = closest_ball_of_lens(c1, r1, c2 + 1e-6 * Vec3::UnitY(), r2);
-    EXPECT_LT((moved.centre - lens.centre).norm() + std::abs(moved.radius - lens.radius), 1e-4)
+    EXPECT_LT((moved.centre - lens.centre).norm() + std::abs(moved.radius - lens.radius), 2e-5)
         << n;
   }
-  EXPECT_GT(inside, 2000);
+  EXPECT_GT(inside, 10000);  // points that tested the hull (13 380 with this seed)
 }
 
 // Issue 15, the hand lost mid-reach: a hand that goes on moving within the bounds (speed <= v_max,
@@ -330,9 +331,11 @@ TEST_F(LostPartGuardTest, CarriedOnGuardReportsItsOwnMotion) {
     ASSERT_EQ(g.update(body(t + 1e-3, 0.0, true), t + 1e-3, out1), Status::limited);
     const auto& h0 = part_of(out0, BodyPart::hand_right);
     const auto& h1 = part_of(out1, BodyPart::hand_right);
-    EXPECT_NEAR(((h1.capsule.a - h0.capsule.a) / 1e-3 - h0.velocity_a).norm(), 0.0, 0.02)
+    // Over 1 ms a motion whose acceleration is at most a_max (5 m/s²) changes its rate by at
+    // most 5e-3 m/s: the bound on the barrier's ḣ error from a rate 1 ms old.
+    EXPECT_NEAR(((h1.capsule.a - h0.capsule.a) / 1e-3 - h0.velocity_a).norm(), 0.0, 5e-3)
         << lost_for;
-    EXPECT_NEAR((h1.capsule.radius - h0.capsule.radius) / 1e-3, h0.radius_rate, 0.02) << lost_for;
+    EXPECT_NEAR((h1.capsule.radius - h0.capsule.radius) / 1e-3, h0.radius_rate, 5e-3) << lost_for;
     EXPECT_GT(h0.radius_rate, 0.0);
     // Carried on: 0.05 s after the anchor (0.07 s of age) the extrapolated ball is inside the
     // speed ball (0.05 x 0.95 + 0.042 + 0.012 < 0.112 m), so it is the guard: anchor + v x 0.05 s.
